@@ -1,0 +1,30 @@
+"""ament_python package `keepaway`: the simulator, the keeper learners and the transfer tools."""
+from setuptools import find_packages, setup
+
+PACKAGE = "keepaway"
+
+# Console executables, installed into lib/keepaway/ so that `ros2 run keepaway NAME` finds them.
+EXECUTABLES = {
+    "render": "keepaway_sim.cli.render:main",
+    "train": "keeper_agents.cli.train:main",
+}
+
+setup(
+    name=PACKAGE,
+    version="0.1.0",
+    packages=find_packages(include=["keepaway_sim*", "keeper_agents*", "transfer_tools*"]),
+    data_files=[
+        ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
+        (f"share/{PACKAGE}", ["package.xml"]),
+    ],
+    install_requires=["setuptools"],
+    zip_safe=True,
+    maintainer="keepaway maintainers",
+    maintainer_email="keepaway@example.org",
+    description="RoboCup Keepaway testbed for representation transfer in reinforcement learning",
+    license="Apache-2.0",
+    extras_require={"test": ["pytest"]},
+    entry_points={
+        "console_scripts": [f"{name} = {target}" for name, target in EXECUTABLES.items()],
+    },
+)
