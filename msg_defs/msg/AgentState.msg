@@ -13,8 +13,8 @@ uint8 num_keepers               # task: keepers (n)
 uint8 num_takers                # task: takers (m)
 float32 region_size_m           # task: side of the square region centred on the origin, metres
 
-# The 2n+3m-2 Keepaway state variables with this agent as K1, in the reference order
-# (distances in metres, angles in degrees).
+# The 4n+2m-3 Keepaway state variables (13 for 3v2, 19 for 4v3) with this agent as K1, in the
+# reference order (distances in metres, angles in degrees).
 float64[] state
 
 bool must_decide                # true: this agent can kick and must publish a Decision now

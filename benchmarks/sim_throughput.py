@@ -1,0 +1,112 @@
+"""Simulator throughput: simulated cycles per wall-clock second, hand-coded keepers.
+
+Usage: python benchmarks/sim_throughput.py [--seconds 2] [--repeats 5] [--games 64]
+Measures (1) the per-cycle Python API (KeepawayGame + make_policy, as the trainer drives it),
+(2) the batched kernel with one game, (3) B games serial and (4) B games on numba threads, for
+3v2, 4v3 and 5v4; each as mean +- 95% CI over repeats, per wall-clock second and per CPU
+second of this process (the latter is what an unshared core gives; on a loaded machine the
+wall figure is lower), plus CPU microseconds per cycle. Also the cold JIT compile time (fresh
+cache directory, in a subprocess).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from scipy import stats
+
+from keepaway_sim import BatchedGames, KeepawayGame, TaskConfig, make_policy
+
+TASKS = [TaskConfig(3, 2), TaskConfig(4, 3), TaskConfig(5, 4)]
+
+
+def per_cycle_api(task: TaskConfig, seconds: float, seed: int) -> tuple[float, float]:
+    """(cycles per wall second, cycles per CPU second) of the trainer-style Python loop."""
+    game = KeepawayGame(task, seed=seed)
+    pol = make_policy("hand_coded", task)
+    game.step({})
+    cycles = 0
+    t0, c0 = time.perf_counter(), time.process_time()
+    while time.perf_counter() - t0 < seconds:
+        for _ in range(1000):
+            r = game.step({k: pol(game.state(k)) for k in game.deciding_keepers()})
+            if r.done:
+                game.reset()
+        cycles += 1000
+    return cycles / (time.perf_counter() - t0), cycles / (time.process_time() - c0)
+
+
+def batched(task: TaskConfig, n_games: int, parallel: bool, seconds: float,
+            seed: int) -> tuple[float, float]:
+    """(cycles per wall second, cycles per CPU second, all threads) of BatchedGames.run."""
+    games = BatchedGames(task, n_games, seed=seed, parallel=parallel)
+    games.run("hand_coded", 20)
+    chunk = max(50, int(20000 / n_games))
+    before = games.total_cycles
+    t0, c0 = time.perf_counter(), time.process_time()
+    while time.perf_counter() - t0 < seconds:
+        games.run("hand_coded", chunk)
+    done = games.total_cycles - before
+    return done / (time.perf_counter() - t0), done / (time.process_time() - c0)
+
+
+def mean_ci(xs: list[float]) -> tuple[float, float]:
+    a = np.asarray(xs)
+    half = stats.t.ppf(0.975, len(a) - 1) * a.std(ddof=1) / np.sqrt(len(a)) if len(a) > 1 else 0
+    return float(a.mean()), float(half)
+
+
+def cold_compile_seconds() -> float:
+    """Import + first KeepawayGame step + first batched run with an empty numba cache."""
+    code = ("import time; t=time.perf_counter(); import keepaway_sim as k; "
+            "g=k.KeepawayGame(); g.step({}); g.state(0); k.BatchedGames(n_games=2).run("
+            "'hand_coded', 5); print(time.perf_counter()-t)")
+    with tempfile.TemporaryDirectory() as d:
+        env = dict(os.environ, NUMBA_CACHE_DIR=d)
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seconds", type=float, default=2.0, help="per measurement")
+    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--games", type=int, default=64, help="games in the batched rows")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--skip-compile", action="store_true")
+    args = p.parse_args(argv)
+    import numba
+
+    print(f"numba threads {numba.get_num_threads()}, {args.repeats} repeats x "
+          f"{args.seconds:g} s each, os.getloadavg() = {os.getloadavg()}")
+    if not args.skip_compile:
+        print(f"cold JIT compile (import + first step + first batched run): "
+              f"{cold_compile_seconds():.1f} s")
+    modes = [("per-cycle API (KeepawayGame + policy)", lambda t: per_cycle_api(
+        t, args.seconds, args.seed)),
+        ("batched kernel, 1 game", lambda t: batched(t, 1, False, args.seconds, args.seed)),
+        (f"batched kernel, {args.games} games, serial",
+         lambda t: batched(t, args.games, False, args.seconds, args.seed)),
+        (f"batched kernel, {args.games} games, parallel",
+         lambda t: batched(t, args.games, True, args.seconds, args.seed))]
+    print("| mode | task | cycles per wall s | cycles per CPU s | CPU us per cycle |")
+    print("|---|---|---|---|---|")
+    for label, fn in modes:
+        for task in TASKS:
+            pairs = [fn(task) for _ in range(args.repeats)]
+            mw, hw = mean_ci([w for w, _ in pairs])
+            mc, hc = mean_ci([c for _, c in pairs])
+            print(f"| {label} | {task.name} | {mw:,.0f} +- {hw:,.0f} | {mc:,.0f} +- {hc:,.0f} | "
+                  f"{1e6 / mc:.2f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,71 @@
+"""Render a Keepaway episode to an animated GIF and a PNG strip (module entry point of render).
+
+Wired as ``ros2 run keepaway render``. Example:
+    python -m keepaway_sim.cli.render --task 3v2 --policy hand_coded --seed 0 --out-dir runs/render
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from keepaway_sim.game import KeepawayGame
+from keepaway_sim.policies import POLICIES, make_policy
+from keepaway_sim.render import record_episode, save_gif, save_strip
+from keepaway_sim.task import TaskConfig
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="render", description=__doc__.splitlines()[0])
+    p.add_argument("--task", default="3v2", help="N keepers 'v' M takers, e.g. 3v2, 4v3")
+    p.add_argument("--region", type=float, default=20.0, help="region side in metres")
+    p.add_argument("--policy", default="hand_coded", choices=sorted(POLICIES),
+                   help="keeper policy")
+    p.add_argument("--seed", type=int, default=0, help="game seed")
+    p.add_argument("--episode", type=int, default=0, help="which episode of the seed to render")
+    p.add_argument("--no-noise", action="store_true", help="switch physics noise off")
+    p.add_argument("--max-cycles", type=int, default=600, help="stop rendering after this many")
+    p.add_argument("--out-dir", default="runs/render", help="output directory")
+    p.add_argument("--gif", default=None, help="GIF path (default: <out-dir>/<name>.gif)")
+    p.add_argument("--strip", default=None, help="PNG strip path (default: <out-dir>/<name>.png)")
+    p.add_argument("--panels", type=int, default=8, help="snapshots in the PNG strip")
+    p.add_argument("--fps", type=int, default=10, help="GIF frames per second (10 = real time)")
+    p.add_argument("--no-gif", action="store_true", help="only write the PNG strip")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Render one episode; prints the files written and the episode's outcome."""
+    args = build_parser().parse_args(argv)
+    try:
+        task = TaskConfig.from_name(args.task, args.region)
+        if args.episode < 0 or args.max_cycles < 1 or args.panels < 1 or args.fps < 1:
+            raise ValueError("--episode must be >= 0; --max-cycles, --panels, --fps >= 1")
+        game = KeepawayGame(task, seed=args.seed, noise=not args.no_noise)
+        policy = make_policy(args.policy, task, args.seed)
+        for _ in range(args.episode):
+            record_episode(game, policy, max_cycles=10**9)
+            game.reset()
+        frames = record_episode(game, policy, max_cycles=args.max_cycles)
+    except ValueError as exc:
+        print(f"render: error: {exc}", file=sys.stderr)
+        return 2
+    name = f"keepaway_{task.name}_{args.policy}_seed{args.seed}_ep{args.episode}"
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    strip = Path(args.strip) if args.strip else out / f"{name}.png"
+    save_strip(frames, str(strip), n_panels=args.panels)
+    print(f"strip: {strip}")
+    if not args.no_gif:
+        gif = Path(args.gif) if args.gif else out / f"{name}.gif"
+        save_gif(frames, str(gif), fps=args.fps)
+        print(f"gif: {gif}")
+    last = frames[-1]
+    print(f"episode {last['episode']}: {last['cycle'] / 10:.1f} s, "
+          f"{last['end_reason'] or 'not finished'} ({len(frames)} frames)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,44 @@
+"""One 100 ms cycle of a whole game as a single kernel: behaviour -> commands -> motion -> referee.
+
+``step_world`` is the only function that advances a world; KeepawayGame calls it once per cycle
+and the batched runners call it in a loop over games, so both share every rule.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from keepaway_sim import layout as L
+from keepaway_sim.behaviour import keeper_commands, taker_commands
+from keepaway_sim.physics import apply_commands, move_all, resolve_collisions
+from keepaway_sim.referee import referee_check, update_control
+
+
+@njit(cache=True)
+def make_scratch(n, m):
+    """Per-cycle work arrays: accelerations (P+1, 2) and the command type/args (P,)."""
+    p = n + m
+    return (np.zeros((p + 1, 2)), np.zeros(p, dtype=np.int64), np.zeros(p), np.zeros(p))
+
+
+@njit(cache=True)
+def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2):
+    """Advance one cycle with noise[off : off + cycle_noise_size]; no-op once the episode ended."""
+    if ist[L.DONE] == 1:
+        return
+    p = n + m
+    for i in range(p):
+        ctype[i] = 0
+        carg1[i] = 0.0
+        carg2[i] = 0.0
+    keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
+    taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
+    apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr)
+    move_all(pos, vel, acc, noise, off, p, pr)
+    if pr[L.COLLISIONS] > 0.0:
+        resolve_collisions(pos, vel, p, pr)
+    ist[L.CYCLE] += 1
+    ist[L.TOTAL_CYCLES] += 1
+    referee_check(pos, ist, n, m, pr)
+    update_control(pos, ist, n, m, pr)

@@ -1,0 +1,89 @@
+"""Index layout of the flat arrays the numba kernels share (parameters, integer game state, noise).
+
+A game's world is four arrays: ``pos`` and ``vel`` (P+1, 2) with keepers 0..n-1, takers
+n..n+m-1 and the ball last; ``body`` (P,) body angles in radians; ``ist`` (int64) below.
+Module-level ints are compile-time constants inside ``@njit`` code.
+"""
+
+# ---- float parameter vector ``pr`` (built by params.pack_params) ----
+BALL_SIZE = 0
+PLAYER_SIZE = 1
+BALL_DECAY = 2
+PLAYER_DECAY = 3
+BALL_RAND = 4
+PLAYER_RAND = 5
+BALL_SPEED_MAX = 6
+BALL_ACCEL_MAX = 7
+PLAYER_SPEED_MAX = 8
+PLAYER_ACCEL_MAX = 9
+KICKABLE_MARGIN = 10
+KICK_POWER_RATE = 11
+DASH_POWER_RATE = 12
+KICK_RAND = 13
+INERTIA_MOMENT = 14
+MIN_POWER = 15
+MAX_POWER = 16
+MIN_MOMENT = 17
+MAX_MOMENT = 18
+EFFORT = 19
+COLLISIONS = 20
+# keepaway framework (referee + skills)
+TAKE_CYCLES = 21
+HOLD_TAKER_DIST = 22
+HOLD_ANGLE_DEG = 23
+HOLD_KICK_RATIO = 24
+PASS_END_SPEED = 25
+GETOPEN_GRID = 26
+GETOPEN_BORDER = 27
+GETOPEN_LANE = 28
+GETOPEN_STAY = 29
+MARK_DIST = 30
+N_INTERCEPTORS = 31
+RESET_CORNER_SPREAD = 32
+RESET_CENTRE_SPREAD = 33
+RESET_BALL_INSET = 34
+TAKER_HOLD_KICK_RATIO = 35
+HOLD_STILL_DIST = 36
+# derived / task
+KICKABLE_DIST = 37
+HALF_REGION = 38
+N_PARAMS = 39
+
+# ---- integer game state ``ist`` ----
+CYCLE = 0          # cycles played in this episode
+TAKE_COUNT = 1     # consecutive cycles a taker has had the ball kickable
+PASSER = 2         # keeper following a pass through, -1 if none
+PASS_TARGET = 3    # its target keeper, -1 if none
+DONE = 4           # 1 once the episode ended
+END_REASON = 5     # END_NONE / END_BALL_OUT / END_TAKEN
+EPISODE = 6        # episode index (0 = first)
+TOTAL_CYCLES = 7   # cycles over all episodes
+LAST_DEC = 8       # n entries: cycle of each keeper's last decision, -1 if none yet
+
+
+def decide_offset(n_keepers: int) -> int:
+    """Start of the n-entry deciding mask (1 = must choose a macro action this cycle)."""
+    return LAST_DEC + n_keepers
+
+
+def ist_size(n_keepers: int) -> int:
+    """Length of ``ist`` for n keepers."""
+    return LAST_DEC + 2 * n_keepers
+
+
+END_NONE = 0
+END_BALL_OUT = 1
+END_TAKEN = 2
+END_REASONS = (None, "ball_out", "taken")
+
+
+# ---- uniforms in [0, 1) drawn per cycle / per reset (see noise.py) ----
+def cycle_noise_size(n_keepers: int, n_takers: int) -> int:
+    """Per cycle: ball 2, each player 2 (movement) + 1 (turn), one per keeper for kernel random."""
+    players = n_keepers + n_takers
+    return 2 + 3 * players + n_keepers
+
+
+def reset_noise_size(n_keepers: int, n_takers: int) -> int:
+    """Per reset: the corner rotation, then 2 per player."""
+    return 1 + 2 * (n_keepers + n_takers)

@@ -1,0 +1,157 @@
+"""Physics and behaviour constants as dataclasses with the published defaults.
+
+Source, once for all fields: RoboCup soccer server (rcssserver) version-9 default ``server.conf``
+and the UT Austin Keepaway framework (Stone, Sutton, Kuhlmann 2005), as collected in
+``shared/reference/keepaway.md``. Distances in metres, speeds in metres per 100 ms cycle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+
+from keepaway_sim import layout as L
+from keepaway_sim.task import TaskConfig
+
+
+@dataclass(frozen=True)
+class ServerParams:
+    """Soccer-server physics constants (version-9 defaults)."""
+
+    ball_size: float = 0.085
+    """Ball radius (m)."""
+    player_size: float = 0.3
+    """Player radius (m)."""
+    ball_decay: float = 0.94
+    """Ball velocity kept per cycle."""
+    player_decay: float = 0.4
+    """Player velocity kept per cycle."""
+    ball_rand: float = 0.05
+    """Ball movement noise: uniform +-ball_rand*|v| per component."""
+    player_rand: float = 0.1
+    """Player movement and turn noise."""
+    ball_speed_max: float = 2.7
+    """Ball speed limit (m/cycle)."""
+    ball_accel_max: float = 2.7
+    """Ball acceleration limit (m/cycle^2)."""
+    player_speed_max: float = 1.2
+    """Player speed limit (m/cycle)."""
+    player_accel_max: float = 1.0
+    """Player acceleration limit (m/cycle^2)."""
+    kickable_margin: float = 0.7
+    """Gap between player and ball edges within which the ball can be kicked (m)."""
+    kick_power_rate: float = 0.027
+    """Ball acceleration per unit kick power."""
+    dash_power_rate: float = 0.006
+    """Player acceleration per unit dash power."""
+    kick_rand: float = 0.0
+    """Kick noise (0 in v9; kept for completeness, unused when 0)."""
+    inertia_moment: float = 5.0
+    """Turn inertia: actual turn = moment / (1 + inertia_moment * |v|)."""
+    min_power: float = -100.0
+    """Lowest kick/dash power."""
+    max_power: float = 100.0
+    """Highest kick/dash power."""
+    min_moment: float = -180.0
+    """Lowest turn moment (degrees)."""
+    max_moment: float = 180.0
+    """Highest turn moment (degrees)."""
+    effort: float = 1.0
+    """Dash effort; stamina is effectively unlimited in Keepaway (stamina_inc_max 3500)."""
+    collisions: bool = True
+    """Separate overlapping objects and damp their velocities by -0.1, as the server does."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name in ("min_power", "min_moment", "collisions"):
+                continue
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"ServerParams.{f.name} must be a finite number >= 0, got "
+                                 f"{value!r}")
+        for name in ("ball_decay", "player_decay"):
+            if getattr(self, name) > 1.0:
+                raise ValueError(f"ServerParams.{name} must be in [0, 1], got "
+                                 f"{getattr(self, name)!r}")
+
+    @property
+    def kickable_distance(self) -> float:
+        """Centre distance within which a player can kick: 0.3 + 0.085 + 0.7 = 1.085 m."""
+        return self.player_size + self.ball_size + self.kickable_margin
+
+
+@dataclass(frozen=True)
+class KeepawayParams:
+    """Keepaway framework constants: referee, reset placement and the fixed skills."""
+
+    take_cycles: int = 4
+    """A taker holding the ball kickable this many consecutive cycles ends the episode."""
+    hold_taker_dist: float = 5.0
+    """HoldBall shields the ball from the closest taker when it is within this distance (m)."""
+    hold_angle_deg: float = 45.0
+    """Shielding spot: this far off the line from the taker through the holder (degrees)."""
+    hold_kick_ratio: float = 0.7
+    """Keepers' hold spot: gap from the body edge as a fraction of kickable_margin (holdBall())."""
+    taker_hold_kick_ratio: float = 0.3
+    """Takers' hold spot ratio (the UT takers call holdBall(0.3))."""
+    hold_still_dist: float = 0.3
+    """A holder whose ball lies this close to its spot and stays kickable does not kick (m)."""
+    pass_end_speed: float = 1.2
+    """Ball speed wanted on arrival at the pass receiver (m/cycle)."""
+    getopen_grid: int = 5
+    """GetOpen candidate grid is getopen_grid x getopen_grid points."""
+    getopen_border: float = 0.15
+    """Grid inset from the region edge as a fraction of the region size."""
+    getopen_lane: float = 0.3
+    """Pass-lane cone: a taker at distance s along the lane blocks it within 0.3*s of the line."""
+    getopen_stay: float = 1.5
+    """A keeper within this distance of its GetOpen target does not move (m)."""
+    mark_dist: float = 4.0
+    """Takers beyond the interceptors mark the most open keeper at this distance (m)."""
+    n_interceptors: int = 2
+    """Takers closest to the ball that go for it."""
+    reset_corner_spread: float = 3.0
+    """Players start uniformly 0..this far inside their corner, per axis (m)."""
+    reset_centre_spread: float = 1.0
+    """Keepers beyond the third start uniformly within +-this of the centre, per axis (m)."""
+    reset_ball_inset: float = 4.0
+    """The ball starts this far in from the first keeper corner, per axis (m)."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"KeepawayParams.{f.name} must be a finite number >= 0, got "
+                                 f"{value!r}")
+        if self.take_cycles < 1 or self.getopen_grid < 1:
+            raise ValueError("KeepawayParams.take_cycles and getopen_grid must be >= 1")
+        if self.getopen_border >= 0.5:
+            raise ValueError(f"KeepawayParams.getopen_border must be < 0.5, got "
+                             f"{self.getopen_border!r}")
+
+
+def pack_params(task: TaskConfig, server: ServerParams | None = None,
+                keepaway: KeepawayParams | None = None, noise: bool = True) -> np.ndarray:
+    """Flatten the constants into the kernels' float64 vector (layout.py); noise=False: rand 0."""
+    server = server or ServerParams()
+    keepaway = keepaway or KeepawayParams()
+    if not isinstance(server, ServerParams):
+        raise TypeError(f"params must be a ServerParams, got {type(server).__name__}")
+    if not isinstance(keepaway, KeepawayParams):
+        raise TypeError(f"behaviour must be a KeepawayParams, got {type(keepaway).__name__}")
+    pr = np.zeros(L.N_PARAMS, dtype=np.float64)
+    s = asdict(server)
+    for name in s:
+        pr[getattr(L, name.upper())] = float(s[name])
+    k = asdict(keepaway)
+    for name in k:
+        pr[getattr(L, name.upper())] = float(k[name])
+    if not noise:
+        pr[L.BALL_RAND] = 0.0
+        pr[L.PLAYER_RAND] = 0.0
+        pr[L.KICK_RAND] = 0.0
+    pr[L.KICKABLE_DIST] = server.kickable_distance
+    pr[L.HALF_REGION] = task.region_size_m / 2.0
+    return pr

@@ -1,0 +1,116 @@
+"""Keepaway referee: reset placement, episode endings (ball out, 4-cycle taker control), deciders.
+
+Reset (framework's layout): the first three keepers take the bottom-left, bottom-right and
+top-right corners in an order rotated at random, each uniformly 0..3 m inside per axis; further
+keepers start within +-1 m of the centre; all takers start 0..3 m inside the top-left corner; the
+ball starts 4 m in (per axis) from the bottom-left corner, next to whichever keeper holds it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from keepaway_sim import layout as L
+
+# corner (sign x, sign y) of the three keeper corners, then the takers' corner
+_CORNER_SX = (-1.0, 1.0, 1.0, -1.0)
+_CORNER_SY = (-1.0, -1.0, 1.0, 1.0)
+
+
+@njit(cache=True)
+def _corner_point(c, u0, u1, half, spread):
+    sx = _CORNER_SX[c]
+    sy = _CORNER_SY[c]
+    return sx * (half - spread * u0), sy * (half - spread * u1)
+
+
+@njit(cache=True)
+def reset_world(pos, vel, body, ist, noise, off, n, m, pr):
+    """Place a new episode using noise[off : off + 1 + 2(n+m)] and clear the episode counters."""
+    half = pr[L.HALF_REGION]
+    spread = pr[L.RESET_CORNER_SPREAD]
+    rot = min(int(noise[off] * 3.0), 2)
+    for i in range(n):
+        u0 = noise[off + 1 + 2 * i]
+        u1 = noise[off + 2 + 2 * i]
+        if i < 3:
+            x, y = _corner_point((rot + i) % 3, u0, u1, half, spread)
+        else:
+            c = pr[L.RESET_CENTRE_SPREAD]
+            x, y = c * (2.0 * u0 - 1.0), c * (2.0 * u1 - 1.0)
+        pos[i, 0] = x
+        pos[i, 1] = y
+    for j in range(n, n + m):
+        x, y = _corner_point(3, noise[off + 1 + 2 * j], noise[off + 2 + 2 * j], half, spread)
+        pos[j, 0] = x
+        pos[j, 1] = y
+    ball = n + m
+    pos[ball, 0] = -half + pr[L.RESET_BALL_INSET]
+    pos[ball, 1] = -half + pr[L.RESET_BALL_INSET]
+    for j in range(n + m + 1):
+        vel[j, 0] = 0.0
+        vel[j, 1] = 0.0
+    for j in range(n + m):
+        body[j] = math.atan2(pos[ball, 1] - pos[j, 1], pos[ball, 0] - pos[j, 0])
+    ist[L.CYCLE] = 0
+    ist[L.TAKE_COUNT] = 0
+    ist[L.PASSER] = -1
+    ist[L.PASS_TARGET] = -1
+    ist[L.DONE] = 0
+    ist[L.END_REASON] = L.END_NONE
+    ist[L.EPISODE] += 1
+    for i in range(n):
+        ist[L.LAST_DEC + i] = -1
+    update_control(pos, ist, n, m, pr)
+
+
+@njit(cache=True)
+def kickable(pos, i, ball, pr):
+    """True if player i has the ball within its kickable distance."""
+    dx = pos[ball, 0] - pos[i, 0]
+    dy = pos[ball, 1] - pos[i, 1]
+    return dx * dx + dy * dy <= pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]
+
+
+@njit(cache=True)
+def referee_check(pos, ist, n, m, pr):
+    """After the motion: count taker control and end the episode (ball out first, then taken).
+
+    A cycle counts whenever a taker can kick the ball, even if a keeper can kick it too.
+    """
+    ball = n + m
+    half = pr[L.HALF_REGION]
+    taker_has = False
+    for j in range(n, n + m):
+        if kickable(pos, j, ball, pr):
+            taker_has = True
+            break
+    if taker_has:
+        ist[L.TAKE_COUNT] += 1
+    else:
+        ist[L.TAKE_COUNT] = 0
+    if abs(pos[ball, 0]) >= half or abs(pos[ball, 1]) >= half:
+        ist[L.DONE] = 1
+        ist[L.END_REASON] = L.END_BALL_OUT
+    elif ist[L.TAKE_COUNT] >= int(pr[L.TAKE_CYCLES]):
+        ist[L.DONE] = 1
+        ist[L.END_REASON] = L.END_TAKEN
+
+
+@njit(cache=True)
+def update_control(pos, ist, n, m, pr):
+    """End a pass follow-through once another player can kick; mark the keepers that decide."""
+    ball = n + m
+    dec = L.LAST_DEC + n
+    p = ist[L.PASSER]
+    if p >= 0:
+        for j in range(n + m):
+            if j != p and kickable(pos, j, ball, pr):
+                ist[L.PASSER] = -1
+                ist[L.PASS_TARGET] = -1
+                break
+    for i in range(n):
+        ist[dec + i] = 1 if (ist[L.DONE] == 0 and i != ist[L.PASSER]
+                             and kickable(pos, i, ball, pr)) else 0

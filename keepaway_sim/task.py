@@ -1,0 +1,66 @@
+"""Task size of a Keepaway game: N keepers vs M takers on a square region centred on the origin."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+_NAME = re.compile(r"^(\d+)v(\d+)$")
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """N keepers vs M takers on a region_size_m x region_size_m square centred on the origin."""
+
+    n_keepers: int = 3
+    """Keepers N (>= 2: a pass needs a teammate)."""
+    n_takers: int = 2
+    """Takers M (>= 1)."""
+    region_size_m: float = 20.0
+    """Side of the square region in metres (the framework's default is 20 m for any team size)."""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.n_keepers, int) or self.n_keepers < 2:
+            raise ValueError(f"n_keepers must be an integer >= 2, got {self.n_keepers!r}")
+        if not isinstance(self.n_takers, int) or self.n_takers < 1:
+            raise ValueError(f"n_takers must be an integer >= 1, got {self.n_takers!r}")
+        size = float(self.region_size_m)
+        if not size > 0.0 or size != size or size == float("inf"):
+            raise ValueError(f"region_size_m must be a positive finite number, got "
+                             f"{self.region_size_m!r}")
+        if size < 8.0:
+            raise ValueError(f"region_size_m must be >= 8 m (reset places the ball 4 m in from a "
+                             f"corner), got {self.region_size_m!r}")
+        object.__setattr__(self, "region_size_m", size)
+
+    @classmethod
+    def from_name(cls, name: str, region_size_m: float = 20.0) -> "TaskConfig":
+        """Parse "3v2"-style names; ValueError names the valid form."""
+        match = _NAME.match(str(name).strip())
+        if match is None:
+            raise ValueError(f"task name must look like '3v2' (keepers 'v' takers), got {name!r}")
+        return cls(int(match.group(1)), int(match.group(2)), region_size_m)
+
+    @property
+    def name(self) -> str:
+        """Short name, e.g. "3v2"."""
+        return f"{self.n_keepers}v{self.n_takers}"
+
+    @property
+    def n_players(self) -> int:
+        """Keepers plus takers."""
+        return self.n_keepers + self.n_takers
+
+    @property
+    def n_state_vars(self) -> int:
+        """Length of the state vector: 13 for 3v2, 19 for 4v3.
+
+        The reference's order (1 + 4(n-1) + 2m entries) gives 4n + 2m - 3; its "2n+3m-2" formula
+        disagrees with its own 13/19 counts, and the counts are what everything else uses.
+        """
+        return 4 * self.n_keepers + 2 * self.n_takers - 3
+
+    @property
+    def n_actions(self) -> int:
+        """Hold plus one pass per teammate."""
+        return self.n_keepers

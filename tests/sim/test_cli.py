@@ -1,0 +1,30 @@
+"""Smoke tests of the real entry points on tiny budgets."""
+
+from PIL import Image
+
+from keepaway_sim.cli import benchmark, render
+
+
+def test_render_cli_writes_gif_and_strip(tmp_path, capsys):
+    rc = render.main(["--task", "3v2", "--seed", "1", "--max-cycles", "25", "--panels", "4",
+                      "--out-dir", str(tmp_path)])
+    assert rc == 0
+    gif = tmp_path / "keepaway_3v2_hand_coded_seed1_ep0.gif"
+    png = tmp_path / "keepaway_3v2_hand_coded_seed1_ep0.png"
+    assert gif.exists() and png.exists()
+    with Image.open(gif) as im:
+        assert im.n_frames >= 2
+    assert "episode 0" in capsys.readouterr().out
+
+
+def test_render_cli_rejects_bad_task(capsys):
+    assert render.main(["--task", "3x2", "--no-gif"]) == 2
+    assert "task name must look like '3v2'" in capsys.readouterr().err
+
+
+def test_benchmark_cli_prints_every_policy(capsys):
+    assert benchmark.main(["--episodes", "20", "--task", "3v2"]) == 0
+    out = capsys.readouterr().out
+    for name in ("random", "always_hold", "hand_coded"):
+        assert name in out
+    assert benchmark.main(["--episodes", "1"]) == 2
