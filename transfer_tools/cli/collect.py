@@ -1,0 +1,70 @@
+"""`ros2 run keepaway collect`: play a checkpoint or benchmark policy in-process, write experience.
+
+The bag holds `/keepaway/<agent>/experience` in the same MCAP format as the recorder writes.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from keeper_agents.representations import load_representation
+from keepaway_sim import TaskConfig
+from keepaway_sim.policies import POLICIES
+from transfer_tools.cli.common import run_cli
+from transfer_tools.experience import write_experience
+from transfer_tools.play import FixedPolicy, play
+
+
+def parser() -> argparse.ArgumentParser:
+    """The collect command line."""
+    p = argparse.ArgumentParser(prog="collect", description=__doc__)
+    who = p.add_mutually_exclusive_group(required=True)
+    who.add_argument("--checkpoint", action="append", metavar="CKPT",
+                     help="representation checkpoint (once: shared by all keepers; or one per "
+                          "keeper, repeated)")
+    who.add_argument("--policy", choices=sorted(POLICIES), help="benchmark policy instead")
+    p.add_argument("--task", default=None, help="NvM task (default: the checkpoint's, or 3v2)")
+    p.add_argument("--region-size", type=float, default=20.0, help="region side (m)")
+    p.add_argument("--tuples", type=int, default=1000, help="experience tuples to record")
+    p.add_argument("--agent", action="append", help="record only these agents (keeper_0, ...)")
+    p.add_argument("--learn", action="store_true", help="keep learning while collecting")
+    p.add_argument("--explore", action="store_true",
+                   help="act exploring (default: greedy / NEAT champion)")
+    p.add_argument("--seed", type=int, default=0, help="game seed")
+    p.add_argument("--out", required=True, help="output .mcap file")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Collect experience tuples into an MCAP bag."""
+    args = parser().parse_args(argv)
+
+    def body() -> int:
+        if args.tuples < 1:
+            raise ValueError(f"--tuples must be >= 1, got {args.tuples}")
+        if args.policy:
+            task = TaskConfig.from_name(args.task or "3v2", args.region_size)
+            reps = [FixedPolicy(task, args.policy, args.seed)]
+        else:
+            reps = [load_representation(path) for path in args.checkpoint]
+            task = reps[0].task
+            if args.task and args.task != task.name:
+                raise ValueError(f"{args.checkpoint[0]}: checkpoint is for {task.name}, "
+                                 f"not {args.task}")
+            for r in reps:
+                r.explore = args.explore
+        result = play(task, reps, seed=args.seed, tuples=args.tuples, learning=args.learn,
+                      record=True, record_agents=args.agent)
+        if len(result.experience) == 0:
+            raise ValueError(f"no experience recorded for agents {args.agent}")
+        write_experience(args.out, result.experience)
+        print(f"wrote {args.out}: {result.experience.summary()}; "
+              f"{len(result.hold_time_s)} episodes played, mean hold "
+              f"{result.hold_time_s.mean():.2f} s")
+        return 0
+
+    return run_cli("collect", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,102 @@
+"""`ros2 run keepaway transfer`: Complexification / Offline RT from an experience bag.
+
+Reads the bag (filters: agent, episodes, last N), trains the target offline with the chosen
+method, reports the fit and writes a checkpoint that a keeper loads at start or by swap.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from keeper_agents.representations import load_representation, make_representation
+from keeper_agents.representations.registry import REGISTRY
+from keepaway_sim import TaskConfig
+from transfer_tools.cli.common import episode_range, json_dict, run_cli
+from transfer_tools.experience import read_experience
+from transfer_tools.methods import METHODS, get_method
+
+
+def parser() -> argparse.ArgumentParser:
+    """The transfer command line."""
+    p = argparse.ArgumentParser(prog="transfer", description=__doc__)
+    p.add_argument("--method", required=True, help=f"one of {sorted(METHODS)}")
+    p.add_argument("--bag", help="experience bag (.mcap)")
+    p.add_argument("--source", help="source checkpoint (needed by complexify) or the source "
+                                    "representation's name (checked against the bag)")
+    p.add_argument("--target", required=True, help=f"target representation: {sorted(REGISTRY)}")
+    p.add_argument("--target-params", type=json_dict, default={},
+                   help="target parameters as JSON")
+    p.add_argument("--target-task", help="target task (default: the experience's task)")
+    p.add_argument("--region-size", type=float, help="target region side (m)")
+    p.add_argument("--params", type=json_dict, default={}, help="method parameters as JSON")
+    p.add_argument("--mapping", help="inter-task mapping file or bundled name (task methods)")
+    p.add_argument("--agent", action="append", help="only these agents' experience")
+    p.add_argument("--episodes", type=episode_range, help="episode range FIRST:LAST")
+    p.add_argument("--last", type=int, help="only the last N tuples")
+    p.add_argument("--seed", type=int, default=0, help="seed of the target")
+    p.add_argument("--out", required=True, help="checkpoint to write (.npz)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def _progress(enabled: bool, label: str):
+    state: dict = {}
+
+    def update(step: int, total: int, info: dict) -> None:
+        if not enabled:
+            return
+        if "bar" not in state:
+            from tqdm import tqdm
+            state["bar"] = tqdm(total=total, desc=label, unit="step", file=sys.stdout)
+        bar = state["bar"]
+        bar.update(1)
+        bar.set_postfix({k: f"{v:.4g}" for k, v in info.items()})
+        if step == total:
+            bar.close()
+    return update
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run one transfer and write the target checkpoint."""
+    args = parser().parse_args(argv)
+
+    def body() -> int:
+        method = get_method(args.method)
+        exp, source = None, None
+        if args.bag:
+            exp = read_experience(args.bag, args.agent, args.episodes, args.last)
+            used = sorted(set(exp.representation[exp.decisions].tolist()))
+            print(f"read {args.bag}: {exp.summary()}; acted: {', '.join(used)}")
+        elif method.needs_experience:
+            raise ValueError(f"method {method.name} needs --bag")
+        if args.source and Path(args.source).suffix == ".npz":
+            source = load_representation(args.source)
+            print(f"source {args.source}: {source.name} for {source.task.name}")
+        elif args.source and exp is not None:
+            used = set(exp.representation[exp.decisions].tolist())
+            if used != {args.source}:
+                raise ValueError(f"{args.bag}: recorded by {sorted(used)}, not {args.source!r}")
+        task_name = args.target_task or (exp.task if exp is not None else
+                                         source.task.name if source is not None else "3v2")
+        region = args.region_size or (exp.region_size_m if exp is not None else
+                                      source.task.region_size_m if source is not None else 20.0)
+        task = TaskConfig.from_name(task_name, region)
+        params = dict(args.params)
+        if args.mapping:
+            params["mapping"] = args.mapping
+        target = make_representation(args.target, task, args.target_params, args.seed)
+        print(f"{method.name} ({method.algorithm}): {method.description}; target "
+              f"{target.name} for {task.name}")
+        result = method.run(target, exp, source, params,
+                            _progress(not args.quiet, f"{method.name} -> {target.name}"))
+        print(f"fit: {result.summary()}")
+        path = result.target.save(args.out)
+        print(f"wrote checkpoint {path} ({result.target.name}, task {task.name})")
+        return 0
+
+    return run_cli("transfer", body)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
