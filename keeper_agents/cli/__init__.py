@@ -1,0 +1,1 @@
+"""Command-line entry points (thin: argument parsing around the trainer and curve tools)."""

@@ -1,0 +1,91 @@
+"""`train`: keepers learning in-process on the simulator; `train plot ...` draws curves.
+
+Writes <out>/curve.csv (sim_hours, episode, hold_time_s), <out>/config.json (resolved) and
+<out>/checkpoints/keeper_<k>.npz. Example:
+    python -m keeper_agents.cli.train --representation cmac --task 3v2 --hours 30 --out runs/c0
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import yaml
+
+from keeper_agents.checkpoint import CheckpointError
+from keeper_agents.representations import REGISTRY
+from keeper_agents.trainer import TrainConfig, resolved_config, train
+
+
+def parse_params(items: list[str]) -> dict:
+    """key=value pairs; values parsed as YAML (numbers, lists, null)."""
+    params = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ValueError(f"--param needs key=value, got {item!r}")
+        params[key.strip()] = yaml.safe_load(value)
+    return params
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="train", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--representation", "-r", default="cmac", help=f"one of {sorted(REGISTRY)}")
+    p.add_argument("--task", default="3v2", help="NvM, e.g. 3v2 or 4v3")
+    p.add_argument("--region-size", type=float, default=20.0, help="region side (m)")
+    p.add_argument("--hours", type=float, default=1.0, help="simulated hours to train")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--param", "-p", action="append", default=[], metavar="KEY=VALUE",
+                   help="representation parameter (repeatable), e.g. alpha=0.1")
+    p.add_argument("--params-file", help="YAML/JSON mapping of representation parameters")
+    p.add_argument("--shared", action="store_true", help="one learner shared by all keepers")
+    p.add_argument("--no-noise", action="store_true", help="noise-free simulator")
+    p.add_argument("--checkpoint-every", type=float, default=0.0, metavar="HOURS")
+    p.add_argument("--init-from", help="directory of checkpoints to start from")
+    p.add_argument("--evaluate", action="store_true",
+                   help="play without learning or exploring (e.g. with --init-from)")
+    p.add_argument("--max-wall-minutes", type=float, default=0.0,
+                   help="stop at the first episode end after this wall time (0: no limit)")
+    p.add_argument("--out", "-o", default="runs/train", help="output directory")
+    p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] == "plot":
+        from keeper_agents.cli.plot import main as plot_main
+        return plot_main(argv[1:])
+    args = build_parser().parse_args(argv)
+    try:
+        params = {}
+        if args.params_file:
+            params = yaml.safe_load(Path(args.params_file).read_text()) or {}
+            if not isinstance(params, dict):
+                raise ValueError(f"{args.params_file}: expected a mapping of parameters")
+        params.update(parse_params(args.param))
+        cfg = TrainConfig(representation=args.representation, task=args.task,
+                          region_size_m=args.region_size, hours=args.hours, seed=args.seed,
+                          params=params, shared=args.shared, noise=not args.no_noise,
+                          checkpoint_every_hours=args.checkpoint_every, init_from=args.init_from,
+                          evaluate=args.evaluate, max_wall_s=60.0 * args.max_wall_minutes)
+        if not cfg.init_from:
+            resolved_config(cfg)  # validate name and parameters before starting
+        result = train(cfg, args.out, progress=not args.quiet)
+    except (ValueError, TypeError, OSError, CheckpointError) as e:
+        print(f"train: error: {e}", file=sys.stderr)
+        return 2
+    summary = {"episodes": int(len(result.hold_time_s)), "sim_hours": result.total_cycles / 36000,
+               "final_hold_s": float(result.hold_time_s[-200:].mean())
+               if len(result.hold_time_s) else None,
+               "sim_hours_per_wall_minute": round(result.hours_per_wall_minute, 2),
+               "out": str(Path(args.out))}
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

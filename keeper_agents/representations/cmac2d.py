@@ -1,0 +1,66 @@
+"""`cmac2d`: conjunctive CMAC over pairs of state variables, Complexification's target.
+
+Each pair (i, j) gets `n_tilings` 2-D tilings (tile = width_i x width_j, asymmetric offsets), so
+the value can depend on combinations of variables; the weights are many and each is used rarely.
+It shares the Sarsa rule and defaults of `cmac` and exposes its used/unset weights (Algorithm 1).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from keeper_agents.representations import tile_coding as tc
+from keeper_agents.representations.tile_widths import resolve_tile_widths
+from keeper_agents.representations.tiled import TiledValueRepresentation
+
+
+@dataclass(frozen=True)
+class Cmac2dParams:
+    """Conjunctive (pairwise) CMAC parameters; Sarsa values as in `cmac`."""
+
+    n_tilings: int = 32
+    """tilings per pair of variables"""
+    pairs: tuple[tuple[int, int], ...] | None = None
+    """state-variable index pairs to tile together; None = all pairs"""
+    tile_widths: tuple[float, ...] | None = None
+    """one width per state variable (m, deg); None = the published widths for the task"""
+    table_size: int = 2 ** 22
+    """hashed weight table size (larger than cmac: many more distinct tiles)"""
+    alpha: float = 0.125
+    """step size, spread over the active tiles"""
+    lambda_: float = 0.0
+    """eligibility-trace decay (replacing traces)"""
+    epsilon: float = 0.01
+    """exploration rate"""
+
+
+class Cmac2d(TiledValueRepresentation):
+    """Sarsa(lambda) over 2-D tilings of chosen pairs of state variables."""
+
+    name = "cmac2d"
+    Params = Cmac2dParams
+
+    def __init__(self, task, params=None, seed: int = 0):
+        super().__init__(task, params, seed)
+        self.tile_widths = np.array(resolve_tile_widths(task, self.params.tile_widths))
+        pairs = self.params.pairs
+        if pairs is None:
+            pairs = tuple(itertools.combinations(range(self.n_inputs), 2))
+        pairs = tuple(tuple(int(v) for v in p) for p in pairs)
+        bad = [p for p in pairs if len(p) != 2 or p[0] == p[1]
+               or not all(0 <= v < self.n_inputs for v in p)]
+        if not pairs or bad:
+            raise ValueError(f"pairs must be distinct variable indices in [0, {self.n_inputs}), "
+                             f"bad: {bad or 'empty'}")
+        self.groups = np.array(pairs, dtype=np.int64)
+        n = self.groups.shape[0] * self.params.n_tilings
+        self._coef = np.full(n, 1.0 / n)
+        self._step = np.ones(n)
+
+    def compute_features(self, state: np.ndarray):
+        idx, q = tc.active_tiles_q(state, self.tile_widths, self.groups, self.params.n_tilings,
+                                   self.n_actions, self.params.table_size, self.weights)
+        return idx, self._coef, self._step, q
