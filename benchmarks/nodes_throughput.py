@@ -1,0 +1,136 @@
+"""Nodes (issue 5): lockstep throughput with three cmac keeper processes, where the time goes per
+cycle, the recording overhead, and the realtime mode's cycle lateness.
+
+Every node is its own OS process, as with `bringup`. Run from the repository root:
+    .venv/bin/python benchmarks/nodes_throughput.py [--hours 0.5] [--realtime-minutes 2]
+Uses its own ROS_DOMAIN_ID and localhost discovery; prints Markdown for docs/benchmarks.md.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+STATS = re.compile(r"(keeper_\d): (\d+) states, (\d+) decisions, decide (\d+) us, publish "
+                   r"decision\+experience (\d+) us")
+
+
+def start(module: str, *args: str, log: Path, pipe: bool = False) -> subprocess.Popen:
+    with open(log, "wb") as f:
+        return subprocess.Popen([sys.executable, "-m", module, *args], stderr=f,
+                                stdout=subprocess.PIPE if pipe else f, text=pipe or None)
+
+
+def stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(60)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+
+
+def run(tmp: Path, sim_args: list[str], keeper_args: list[str], record: bool) -> dict:
+    """One simulator run against three keeper processes (and the recorder); its figures."""
+    procs = []
+    try:
+        if record:
+            procs.append(start("transfer_tools.ros.recorder_node", "-o", str(tmp / "b.mcap"),
+                               log=tmp / "recorder.log"))
+        for k in range(3):
+            procs.append(start("keeper_agents.ros.keeper_node", "--agent", f"keeper_{k}",
+                               "--no-save-on-exit", "--min-subscribers", "2" if record else "1",
+                               *keeper_args, log=tmp / f"keeper_{k}.log"))
+        sim = start("keepaway_sim.ros.simulator_node", "--json", "--min-subscribers",
+                    "2" if record else "1", *sim_args, log=tmp / "sim.log", pipe=True)
+        out, _ = sim.communicate(timeout=3600)
+        end = json.loads(out.strip().splitlines()[-1])
+    finally:
+        for p in procs:
+            stop(p)
+    keepers = {}
+    for k in range(3):
+        m = STATS.search((tmp / f"keeper_{k}.log").read_text())
+        if m:
+            keepers[m.group(1)] = dict(zip(("states", "decisions", "decide_us", "publish_us"),
+                                           map(int, m.groups()[1:])))
+    end["keepers"] = keepers
+    return end
+
+
+def in_process(hours: float) -> float:
+    from keeper_agents.trainer import TrainConfig, train
+    train(TrainConfig(representation="cmac", hours=0.02, seed=1))  # JIT compilation, not timed
+    r = train(TrainConfig(representation="cmac", hours=hours, seed=0))
+    return r.total_cycles / r.wall_s
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--hours", type=float, default=0.5, help="simulated hours per lockstep run")
+    ap.add_argument("--realtime-minutes", type=float, default=2.0, help="0: skip realtime")
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="alternate runs without and with the recorder; medians reported")
+    args = ap.parse_args(argv)
+    os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 80))
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores, "
+          f"Python {platform.python_version()}, load average {os.getloadavg()[0]:.1f}")
+    lock = ["--mode", "lockstep", "--hours", str(args.hours), "--seed", "0"]
+    keeper = ["--representation", "cmac", "--seed", "0"]
+    with tempfile.TemporaryDirectory() as tmp:
+        ips, plains, recs = [], [], []
+        for _ in range(args.repeats):
+            ips.append(in_process(args.hours))
+            plains.append(run(Path(tmp), lock, keeper, record=False))
+            recs.append(run(Path(tmp), lock, keeper, record=True))
+        realtime = {}
+        if args.realtime_minutes > 0:
+            rt_hours = args.realtime_minutes / 60  # realtime: one simulated hour per wall hour
+            realtime = run(Path(tmp), ["--mode", "realtime", "--hours", f"{rt_hours:.6f}",
+                                       "--seed", "0", "--field-every", "1"], keeper,
+                           record=False)
+    rates = {"in-process trainer (no ROS, 1 process)": ips,
+             "over ROS": [r["cycles_per_s"] for r in plains],
+             "over ROS + recorder": [r["cycles_per_s"] for r in recs]}
+    print("\n| lockstep 3v2, 3 cmac keeper processes | cycles/s (median) | x real time | runs |")
+    print("|---|---|---|---|")
+    for name, values in rates.items():
+        med = float(np.median(values))
+        print(f"| {name} | {med:.0f} | {med / 10:.0f} | "
+              + ", ".join(f"{v:.0f}" for v in values) + " |")
+    pairs = [1 - r["cycles_per_s"] / p["cycles_per_s"] for p, r in zip(plains, recs)]
+    print("\nrecording overhead (per pair of consecutive runs): "
+          + ", ".join(f"{100 * x:.0f}%" for x in pairs)
+          + f"; median {100 * float(np.median(pairs)):.0f}% fewer cycles/s; defaulted: "
+          + str([r["defaulted"] for r in plains + recs]))
+    plain = sorted(plains, key=lambda r: r["cycles_per_s"])[len(plains) // 2]  # the median run
+    u = plain["us_per_cycle"]
+    print("\nsimulator, us per cycle: " + ", ".join(f"{k} {v:.0f}" for k, v in u.items()))
+    for agent, k in plain["keepers"].items():
+        print(f"{agent}: {k['states']} states, {k['decisions']} decisions, decide "
+              f"{k['decide_us']} us, publish {k['publish_us']} us per decision")
+    if not realtime:
+        return 0
+    lat = realtime.get("lateness_ms", {})
+    print(f"\nrealtime ({args.realtime_minutes:g} min, {lat.get('cycles')} cycles, field markers "
+          "every cycle): lateness ms " + ", ".join(f"{k} {v:.2f}" for k, v in lat.items()
+                                                    if k not in ("cycles", "over_10ms"))
+          + f"; cycles > 10 ms late: {lat.get('over_10ms')}; defaulted {realtime['defaulted']}")
+    print(f"\nload average at the end: {os.getloadavg()[0]:.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,241 @@
+"""`ros2 run keepaway bringup`: simulator, N keeper processes and optionally the recorder.
+
+The launch equivalent available here: every node is its own OS process; live progress from the
+simulator's JSON lines; Ctrl-C or the end of the run stops them in order (simulator, keepers,
+recorder); a process that dies is reported and a crashed keeper is restarted (from its checkpoint
+file if it has one) and rejoins the running game.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import threading
+import time
+from pathlib import Path
+
+from keepaway_sim import TaskConfig
+from keepaway_sim.ros.processes import Child
+
+
+def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    p.add_argument("--task", default="3v2", help="NvM (default %(default)s)")
+    p.add_argument("--region-size", type=float, default=20.0)
+    p.add_argument("--representation", "-r", default="cmac", help="keepers' representation")
+    p.add_argument("--params", default="", help="JSON object of representation parameters")
+    p.add_argument("--policy", default="", help="keepers act with a benchmark policy instead")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
+    p.add_argument("--episodes", type=int, default=0, help="stop after N episodes")
+    p.add_argument("--hours", type=float, default=0.0, help="stop after H simulated hours")
+    p.add_argument("--noise", action=argparse.BooleanOptionalAction, default=True)
+    p.add_argument("--decision-timeout", type=float, default=1.0, help="lockstep, s")
+    p.add_argument("--record", nargs="?", const="", default=None, metavar="BAG",
+                   help="record to BAG (default <out>/run.mcap)")
+    p.add_argument("--out", default="", help="run directory (default runs/<UTC time>)")
+    p.add_argument("--restarts", type=int, default=3, help="restarts per crashed keeper")
+    p.add_argument("--progress-every", type=float, default=2.0, help="seconds between lines")
+    p.add_argument("--json", action="store_true", help="print the summary as one JSON line")
+    return p
+
+
+def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namespace:
+    p = build_parser(prog)
+    args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        args.task_config = TaskConfig.from_name(args.task, args.region_size)
+    except ValueError as e:
+        p.error(str(e))
+    if args.episodes <= 0 and args.hours <= 0:
+        p.error("give --episodes N or --hours H (the run must end)")
+    args.out = Path(args.out or time.strftime("runs/%Y%m%d_%H%M%S", time.gmtime()))
+    if args.record == "":
+        args.record = str(args.out / "run.mcap")
+    return args
+
+
+def make_children(args) -> tuple[Child, list[Child], Child | None]:
+    """The simulator, keepers and recorder of a run (not started)."""
+    out, logs = args.out, args.out / "logs"
+    common = ["--task", args.task, "--region-size", str(args.region_size)]
+    sim = Child("simulator", "keepaway_sim.ros.simulator_node", [
+        *common, "--seed", str(args.seed), "--mode", args.mode, "--episodes", str(args.episodes),
+        "--hours", str(args.hours), "--noise" if args.noise else "--no-noise",
+        "--decision-timeout", str(args.decision_timeout), "--json",
+        "--min-subscribers", "2" if args.record else "1"], logs / "simulator.log",
+        pipe_stdout=True)
+    keepers = []
+    for k in range(args.task_config.n_keepers):
+        agent = f"keeper_{k}"
+        kargs = [*common, "--agent", agent, "--seed", str(args.seed), "--min-subscribers",
+                 "2" if args.record else "1",
+                 "--checkpoint-out", str(out / "checkpoints" / f"{agent}.npz")]
+        kargs += ["--policy", args.policy] if args.policy else \
+            ["--representation", args.representation, "--params", args.params]
+        keepers.append(Child(agent, "keeper_agents.ros.keeper_node", kargs, logs / f"{agent}.log"))
+    recorder = None
+    if args.record:
+        recorder = Child("recorder", "transfer_tools.ros.recorder_node",
+                         ["--output", args.record, "--task", args.task], logs / "recorder.log")
+    return sim, keepers, recorder
+
+
+class Progress:
+    """Collects the simulator's JSON lines (a reader thread) and prints live progress."""
+
+    def __init__(self, stream, every_s: float):
+        self.episodes: list[dict] = []
+        self.end: dict | None = None
+        self.every_s = every_s
+        self._last = (time.monotonic(), 0)
+        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
+        self._thread.start()
+
+    def _read(self, stream) -> None:
+        for line in stream:
+            try:
+                event = json.loads(line)
+            except ValueError:
+                continue
+            if event.get("event") == "episode":
+                self.episodes.append(event)
+            elif event.get("event") == "end":
+                self.end = event
+
+    def join(self, timeout_s: float) -> None:
+        self._thread.join(timeout_s)
+
+    def maybe_print(self) -> None:
+        now = time.monotonic()
+        t, cycles0 = self._last
+        if now - t < self.every_s or not self.episodes:
+            return
+        last = self.episodes[-1]
+        recent = [e["duration_cycles"] for e in self.episodes[-50:]]
+        rate = (last["total_cycles"] - cycles0) / (now - t)
+        print(f"episode {last['episode'] + 1:6d} | sim {last['total_cycles'] / 36000:6.3f} h | "
+              f"mean hold (last {len(recent)}) {0.1 * sum(recent) / len(recent):5.2f} s | "
+              f"{rate:6.0f} cycles/s", flush=True)
+        self._last = (now, last["total_cycles"])
+
+
+def hold_trend(durations: list[int], blocks: int = 5) -> list[float]:
+    """Mean hold time (s) of each of `blocks` consecutive slices of the episodes."""
+    n = len(durations)
+    if n < blocks:
+        return [0.1 * sum(durations) / n] if n else []
+    edges = [round(i * n / blocks) for i in range(blocks + 1)]
+    return [0.1 * sum(durations[a:b]) / (b - a) for a, b in zip(edges, edges[1:])]
+
+
+def bag_topics(path: str) -> dict[str, tuple[str, int]]:
+    """Topic -> (type, message count) of a finished bag."""
+    from transfer_tools.bag import BagReader
+    return {t: (i.type_name, i.message_count) for t, i in BagReader(path).topics.items()}
+
+
+def run(args) -> dict:
+    """Start everything, supervise until the run ends or a signal; stop in order; summarize."""
+    sim, keepers, recorder = make_children(args)
+    stop = []
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.append(True))
+    died: list[str] = []
+    if recorder:
+        recorder.start()
+    for child in keepers:
+        child.start()
+    sim.start()
+    print(f"bringup: {args.task} {args.mode}, simulator pid {sim.pid}, keepers "
+          + ", ".join(f"{c.name} pid {c.pid}" for c in keepers)
+          + (f", recorder pid {recorder.pid} -> {args.record}" if recorder else ""), flush=True)
+    progress = Progress(sim.proc.stdout, args.progress_every)
+    try:
+        while not stop and sim.running():
+            time.sleep(0.2)
+            progress.maybe_print()
+            for child in keepers:
+                if not child.running() and not child.given_up:
+                    died.append(f"{child.name} (pid {child.pid}) exited with "
+                                f"{child.proc.returncode}")
+                    print(f"bringup: {died[-1]}", flush=True)
+                    restart(child, args)
+            if recorder and not recorder.running() and not recorder.given_up:
+                died.append(f"recorder (pid {recorder.pid}) exited with "
+                            f"{recorder.proc.returncode}")
+                print(f"bringup: {died[-1]}; recording stopped", flush=True)
+                recorder.given_up = True
+    finally:
+        sim_rc = sim.stop(15.0)
+        progress.join(5.0)
+        keeper_rcs = [c.stop(20.0) for c in keepers]
+        rec_rc = recorder.stop(20.0) if recorder else None
+    if sim_rc not in (0, None) and not stop:
+        died.append(f"simulator (pid {sim.pid}) exited with {sim_rc}")
+    return summarize(args, progress, died, keeper_rcs, rec_rc, keepers, bool(stop))
+
+
+def restart(child: Child, args) -> None:
+    """Restart a crashed keeper (from its checkpoint file if one exists) while restarts last."""
+    if child.restarts >= args.restarts:
+        child.given_up = True
+        print(f"bringup: {child.name} not restarted (--restarts {args.restarts} used up)",
+              flush=True)
+        return
+    ckpt = Path(child.args[child.args.index("--checkpoint-out") + 1])
+    if ckpt.is_file() and "--checkpoint" not in child.args:
+        child.args += ["--checkpoint", str(ckpt)]
+    child.restarts += 1
+    child.start()
+    print(f"bringup: restarted {child.name} (pid {child.pid}, restart {child.restarts})",
+          flush=True)
+
+
+def summarize(args, progress, died, keeper_rcs, rec_rc, keepers, interrupted) -> dict:
+    end = progress.end or {}
+    durations = end.get("durations") or [e["duration_cycles"] for e in progress.episodes]
+    out = {"episodes": len(durations), "total_cycles": end.get("total_cycles"),
+           "cycles_per_s": end.get("cycles_per_s"), "x_real_time": end.get("x_real_time"),
+           "hold_trend_s": hold_trend(durations), "defaulted": end.get("defaulted"),
+           "received": end.get("received"), "died": died, "interrupted": interrupted,
+           "restarts": {c.name: c.restarts for c in keepers}, "out": str(args.out),
+           "bag": args.record, "durations": durations}
+    if args.record and rec_rc == 0:
+        out["topics"] = bag_topics(args.record)
+    return out
+
+
+def print_summary(s: dict) -> None:
+    print(f"\nbringup: {s['episodes']} episodes, {s['total_cycles']} cycles"
+          + (f", {s['cycles_per_s']:.0f} cycles/s ({s['x_real_time']:.0f}x real time)"
+             if s.get("cycles_per_s") else ""))
+    print("hold time trend (s, by fifths of the run): "
+          + " -> ".join(f"{h:.2f}" for h in s["hold_trend_s"]))
+    print(f"decisions received {s['received']}, defaulted {s['defaulted']}")
+    for line in s["died"]:
+        print(f"died: {line}")
+    print(f"run directory: {s['out']}")
+    if s.get("bag"):
+        print(f"bag: {s['bag']}")
+        for topic, (type_name, count) in sorted(s.get("topics", {}).items()):
+            print(f"  {topic:34s} {type_name:38s} {count:8d}")
+
+
+def main(argv: list[str] | None = None, prog: str = "bringup") -> int:
+    """Entry point: run, print the summary; 1 if a process died, 130 if interrupted."""
+    args = parse_args(argv, prog)
+    summary = run(args)
+    if args.json:
+        print(json.dumps(summary), flush=True)
+    else:
+        print_summary(summary)
+    if summary["died"]:
+        return 1
+    return 130 if summary["interrupted"] else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,238 @@
+"""The simulator node's cycle loop: publish states, collect due decisions, step, report.
+
+lockstep: wait on the wait set until every due decision of this cycle arrived or the timeout
+passed (a keeper that missed its previous decision gets the short absent timeout). realtime: one
+cycle per cycle_ms of wall time; whatever did not arrive by the next tick is defaulted.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+
+from keepaway_sim.ros import topics as T
+from keepaway_sim.ros.wait_loop import WaitLoop
+
+END_CODES = {None: 0, "ball_out": 1, "taken": 2}
+
+
+class SimLoop:
+    """Runs a SimulatorNode's game to its stop condition; returns a summary dict."""
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.wait = WaitLoop(sim.node, sim.decision_subs)
+        self.stop = False
+        n = sim.task.n_keepers
+        self.absent = [False] * n
+        self.defaulted = [0] * n
+        self.durations: list[int] = []
+        self.lateness_ms: list[float] = []
+        self.t_game = self.t_publish = self.t_wait = 0.0
+        cfg = sim.cfg
+        self.max_cycles = int(round(cfg.hours * CYCLES_PER_HOUR)) if cfg.hours > 0 else 0
+
+    def request_stop(self, *_args) -> None:
+        self.stop = True
+
+    def close(self) -> None:
+        self.wait.close()
+
+    # ---- publishing -------------------------------------------------------------------------
+    def publish_states(self, end_reason: int) -> None:
+        """Every agent's AgentState for the game's current cycle (terminal if end_reason)."""
+        sim, g = self.sim, self.sim.game
+        t0 = time.perf_counter()
+        due = () if end_reason else g.deciding_keepers()
+        episode, cycle, total = g.episode, g.cycle, g.total_cycles
+        states = [g.state(k) for k in range(len(sim.states))]
+        t1 = time.perf_counter()
+        for k, msg in enumerate(sim.states):
+            sim.views[k][:] = states[k]
+            T.stamp_from_cycles(msg.stamp, total)
+            msg.episode, msg.cycle = episode, cycle
+            msg.must_decide = k in due
+            msg.reward = g.reward_since_decision(k)
+            msg.end_reason = end_reason
+            sim.state_pubs[k].publish(msg)
+        self.t_game += t1 - t0
+        self.t_publish += time.perf_counter() - t1
+
+    def publish_clock(self) -> None:
+        sim = self.sim
+        T.stamp_from_cycles(sim.clock.clock, sim.game.total_cycles)
+        sim.clock_pub.publish(sim.clock)
+        every = sim.cfg.field_every
+        if every and sim.game.total_cycles % every == 0:
+            sim.field_pub.publish(sim.field.update(sim.game.positions(), sim.clock.clock))
+
+    def end_episode(self, reason: str) -> None:
+        """Terminal states, the EpisodeSummary, a progress line; then the next episode."""
+        sim, g = self.sim, self.sim.game
+        code = END_CODES[reason]
+        self.publish_states(code)
+        msg = sim.summary_msg
+        T.stamp_from_cycles(msg.stamp, g.total_cycles)
+        msg.episode, msg.duration_cycles = g.episode, g.cycle
+        msg.duration_s = T.CYCLE_S * g.cycle
+        msg.end_reason, msg.total_cycles = code, g.total_cycles
+        sim.episode_pub.publish(msg)
+        self.durations.append(g.cycle)
+        if sim.cfg.json:
+            print(json.dumps({"event": "episode", "episode": g.episode,
+                              "duration_cycles": g.cycle, "end_reason": reason,
+                              "total_cycles": g.total_cycles,
+                              "received": dict(zip(sim.agents, sim.received)),
+                              "defaulted": dict(zip(sim.agents, self.defaulted))}), flush=True)
+        g.reset()
+
+    # ---- cycles -----------------------------------------------------------------------------
+    def collect(self, deadline: float) -> None:
+        """Dispatch decisions until none is due or the deadline (perf_counter) passed."""
+        sim = self.sim
+        t0 = time.perf_counter()
+        now = t0
+        while sim.due and now < deadline and not self.stop:
+            self.wait.spin_once(deadline - now)
+            now = time.perf_counter()
+        self.t_wait += now - t0
+
+    def step(self) -> None:
+        """Apply the collected actions (missing due keepers default and are counted)."""
+        sim = self.sim
+        t0 = time.perf_counter()
+        res = sim.game.step(sim.actions)
+        self.t_game += time.perf_counter() - t0
+        for k in res.defaulted:
+            self.defaulted[k] += 1
+            sim.node.get_logger().warning(
+                f"{sim.agents[k]} missed its decision in episode {sim.game.episode} cycle "
+                f"{sim.game.cycle} ({self.defaulted[k]} so far); HoldBall",
+                throttle_duration_sec=5.0)
+        for k in range(len(self.absent)):
+            if k in sim.actions:
+                self.absent[k] = False
+            elif k in res.defaulted:
+                self.absent[k] = True
+        self.publish_clock()
+        if res.done:
+            self.end_episode(res.end_reason)
+
+    def begin_cycle(self) -> None:
+        sim = self.sim
+        sim.actions.clear()
+        sim.due.clear()
+        sim.due.update(sim.game.deciding_keepers())
+        self.publish_states(0)
+
+    def lockstep_cycle(self) -> None:
+        cfg, sim = self.sim.cfg, self.sim
+        self.begin_cycle()
+        if sim.due:
+            absent = all(self.absent[k] for k in sim.due)
+            timeout = cfg.absent_timeout_s if absent else cfg.decision_timeout_s
+            self.collect(time.perf_counter() + timeout)
+        self.step()
+
+    def finished(self) -> bool:
+        cfg, g = self.sim.cfg, self.sim.game
+        return (self.stop or (cfg.episodes and len(self.durations) >= cfg.episodes)
+                or (self.max_cycles and g.total_cycles >= self.max_cycles))
+
+    def wait_for_keepers(self) -> None:
+        """Wait (bounded) until every keeper is connected, then a short grace for discovery."""
+        sim = self.sim
+        deadline = time.monotonic() + sim.cfg.wait_keepers_s
+        while not sim.keepers_connected() and time.monotonic() < deadline and not self.stop:
+            self.wait.spin_once(0.05)
+        if not sim.keepers_connected():
+            sim.node.get_logger().warning("starting without every keeper connected")
+        end = time.monotonic() + 0.3
+        while time.monotonic() < end and not self.stop:
+            self.wait.spin_once(0.05)
+
+    def run(self) -> dict:
+        sim = self.sim
+        warm_up(sim.task, sim.cfg.noise)
+        self.wait_for_keepers()
+        t0 = time.perf_counter()
+        start_cycles = sim.game.total_cycles
+        if sim.cfg.mode == "lockstep":
+            while not self.finished():
+                self.lockstep_cycle()
+        else:
+            self.run_realtime()
+        wall = time.perf_counter() - t0
+        self.wait_acked(5.0)
+        return self.summary(sim.game.total_cycles - start_cycles, wall)
+
+    def wait_acked(self, timeout_s: float) -> None:
+        """Block until every reader acknowledged what was published (at the end of the run)."""
+        sim = self.sim
+        for pub in (*sim.state_pubs, sim.episode_pub, sim.clock_pub, sim.field_pub):
+            pub.wait_for_all_acked(rclpy_duration(timeout_s))
+
+    def run_realtime(self) -> None:
+        sim = self.sim
+        period = sim.cfg.cycle_ms / 1000.0
+        tick = time.perf_counter()
+        while not self.finished():
+            self.lateness_ms.append(1000.0 * (time.perf_counter() - tick))
+            self.begin_cycle()
+            tick += period
+            self.collect(tick)
+            now = time.perf_counter()
+            if now < tick:  # all decisions in early (or none due): idle until the tick
+                self.wait_idle(tick)
+            self.step()
+
+    def wait_idle(self, deadline: float) -> None:
+        t0 = now = time.perf_counter()
+        while now < deadline and not self.stop:
+            self.wait.spin_once(deadline - now)
+            now = time.perf_counter()
+        self.t_wait += now - t0
+
+    def summary(self, cycles: int, wall: float) -> dict:
+        sim = self.sim
+        d = np.array(self.durations, dtype=float)
+        per = 1e6 / max(cycles, 1)
+        out = {
+            "config": {k: getattr(sim.cfg, k) for k in sim.cfg.__dataclass_fields__},
+            "episodes": len(self.durations), "total_cycles": int(sim.game.total_cycles),
+            "wall_s": wall, "cycles_per_s": cycles / wall if wall > 0 else 0.0,
+            "x_real_time": cycles * T.CYCLE_S / wall if wall > 0 else 0.0,
+            "durations": self.durations,
+            "mean_hold_s": float(d.mean() * T.CYCLE_S) if d.size else 0.0,
+            "received": dict(zip(sim.agents, sim.received)),
+            "defaulted": dict(zip(sim.agents, self.defaulted)), "stale": sim.stale,
+            "us_per_cycle": {"game": self.t_game * per, "publish": self.t_publish * per,
+                             "wait": self.t_wait * per, "total": wall * per},
+        }
+        if self.lateness_ms:
+            lat = np.array(self.lateness_ms)
+            out["lateness_ms"] = {q: float(np.percentile(lat, p)) for q, p in
+                                  (("p50", 50), ("p90", 90), ("p99", 99), ("p999", 99.9))}
+            out["lateness_ms"].update(max=float(lat.max()), mean=float(lat.mean()),
+                                      over_10ms=int((lat > 10).sum()), cycles=int(lat.size))
+        return out
+
+
+def warm_up(task, noise: bool) -> None:
+    """Play a throwaway game for a while so JIT compilation is not timed as the first cycles."""
+    from keepaway_sim import KeepawayGame
+    game = KeepawayGame(task, seed=12345, noise=noise)
+    for _ in range(300):
+        res = game.step({k: 0 for k in game.deciding_keepers()})
+        if res.done:
+            game.reset()
+
+
+CYCLES_PER_HOUR = 36_000
+
+
+def rclpy_duration(seconds: float):
+    from rclpy.duration import Duration
+    return Duration(nanoseconds=int(seconds * 1e9))

@@ -1,0 +1,117 @@
+"""Helpers of the node tests: node processes that are always ended, the simulator's JSON lines.
+
+Children inherit this session's ROS_DOMAIN_ID and localhost discovery (tests/conftest.py).
+"""
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+SIM = "keepaway_sim.ros.simulator_node"
+KEEPER = "keeper_agents.ros.keeper_node"
+RECORDER = "transfer_tools.ros.recorder_node"
+
+
+class Sim:
+    """A running simulator with --json: its JSON lines are collected by a reader thread."""
+
+    def __init__(self, proc: subprocess.Popen):
+        self.proc = proc
+        self.episodes: list[dict] = []
+        self.end: dict | None = None
+        self._thread = threading.Thread(target=self._read, daemon=True)
+        self._thread.start()
+
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            try:
+                event = json.loads(line)
+            except ValueError:
+                continue
+            if event.get("event") == "episode":
+                self.episodes.append(event)
+            elif event.get("event") == "end":
+                self.end = event
+
+    def wait_until(self, condition, timeout_s: float, what: str) -> None:
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            assert self.proc.poll() is None or condition(), f"simulator ended before {what}"
+            assert time.monotonic() < deadline, f"timed out waiting for {what}"
+            time.sleep(0.05)
+
+    def result(self, timeout_s: float) -> dict:
+        """Wait for the run to end by itself; its summary."""
+        rc = self.proc.wait(timeout_s)
+        self._thread.join(10)
+        assert rc == 0 and self.end is not None, f"simulator exited with {rc}"
+        return self.end
+
+    def interrupt(self, timeout_s: float = 30) -> dict:
+        self.proc.send_signal(signal.SIGINT)
+        return self.result(timeout_s)
+
+
+class Processes:
+    """Starts node processes (logs under tmp) and ends every one of them in teardown."""
+
+    def __init__(self, tmp: Path):
+        self.tmp = tmp
+        self.children: list[subprocess.Popen] = []
+
+    def start(self, name: str, module: str, *args: str, pipe: bool = False) -> subprocess.Popen:
+        log = open(self.tmp / f"{name}.{len(self.children)}.log", "wb")
+        proc = subprocess.Popen([sys.executable, "-m", module, *args],
+                                stdout=subprocess.PIPE if pipe else log, stderr=log,
+                                text=pipe or None)
+        log.close()
+        self.children.append(proc)
+        return proc
+
+    def keeper(self, k: int, *args: str) -> subprocess.Popen:
+        return self.start(f"keeper_{k}", KEEPER, "--agent", f"keeper_{k}",
+                          "--checkpoint-out", str(self.tmp / f"keeper_{k}.npz"), *args)
+
+    def keepers(self, *args: str, n: int = 3) -> list[subprocess.Popen]:
+        return [self.keeper(k, *args) for k in range(n)]
+
+    def sim(self, *args: str) -> Sim:
+        return Sim(self.start("simulator", SIM, "--json", *args, pipe=True))
+
+    def log(self, proc: subprocess.Popen) -> str:
+        i = self.children.index(proc)
+        return "\n".join(p.read_text(errors="replace") for p in self.tmp.glob(f"*.{i}.log"))
+
+    def close(self) -> None:
+        for proc in reversed(self.children):
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + 20
+        for proc in reversed(self.children):
+            try:
+                proc.wait(max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+            if proc.stdout is not None:
+                proc.stdout.close()
+
+
+def reference_durations(seed: int, episodes: int, policy: str = "hand_coded") -> list[int]:
+    """Episode durations of the in-process simulator with a benchmark policy per keeper."""
+    from keepaway_sim import KeepawayGame, TaskConfig, make_policy
+    task = TaskConfig()
+    game = KeepawayGame(task, seed=seed)
+    pol = make_policy(policy, task, 0)
+    out = []
+    while len(out) < episodes:
+        res = game.step({k: pol(game.state(k)) for k in game.deciding_keepers()})
+        if res.done:
+            out.append(res.cycle)
+            game.reset()
+    return out

@@ -1,0 +1,93 @@
+"""The recorder's bags: readable by `mcap` and by the independent `rosbags`, complete, with QoS
+metadata; a bag cut short by SIGKILL is salvaged by the project's recovery tool."""
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+from rosbags.highlevel import AnyReader
+
+from node_procs import RECORDER
+from transfer_tools.bag import BagError, BagReader
+
+pytestmark = pytest.mark.ros
+
+AGENTS = ["keeper_0", "keeper_1", "keeper_2"]
+EXPECTED = {
+    "/clock": "rosgraph_msgs/msg/Clock",
+    "/keepaway/episodes": "keepaway_msgs/msg/EpisodeSummary",
+    "/keepaway/field": "visualization_msgs/msg/MarkerArray",
+    **{f"/keepaway/{a}/state": "keepaway_msgs/msg/AgentState" for a in AGENTS},
+    **{f"/keepaway/{a}/decision": "keepaway_msgs/msg/Decision" for a in AGENTS},
+    **{f"/keepaway/{a}/experience": "keepaway_msgs/msg/Experience" for a in AGENTS},
+}
+
+
+def record_run(procs, bag: Path, seed: int, episodes: int, *recorder_args: str):
+    recorder = procs.start("recorder", RECORDER, "--output", str(bag), *recorder_args)
+    end = procs.sim("--seed", str(seed), "--episodes", str(episodes),
+                    "--min-subscribers", "2").result(240)
+    return recorder, end
+
+
+def test_bag_opens_with_mcap_and_rosbags(procs, policy_keepers, tmp_path):
+    bag = tmp_path / "run.mcap"
+    recorder, end = record_run(procs, bag, seed=5, episodes=8)
+    recorder.send_signal(signal.SIGTERM)  # (bringup stops it with SIGINT)
+    assert recorder.wait(30) == 0, procs.log(recorder)
+    cycles, episodes = end["total_cycles"], end["episodes"]
+
+    with open(bag, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        assert reader.get_header().profile == "ros2"
+        summary = reader.get_summary()
+        channels = {c.topic: c for c in summary.channels.values()}
+        counts = {summary.channels[i].topic: n
+                  for i, n in summary.statistics.channel_message_counts.items()}
+        assert {t: summary.schemas[c.schema_id].name for t, c in channels.items()} == EXPECTED
+        for c in channels.values():
+            assert c.message_encoding == "cdr"
+            assert summary.schemas[c.schema_id].encoding == "ros2msg"
+            assert "reliability: reliable" in c.metadata["offered_qos_profiles"]
+        seen = [(m.episode, m.cycle) for _, _, _, m in
+                reader.iter_decoded_messages(topics=["/keepaway/keeper_0/state"])]
+    # one state per agent per cycle, plus each episode's terminal state; none lost, none twice
+    for a in AGENTS:
+        assert counts[f"/keepaway/{a}/state"] == cycles + episodes
+    assert len(set(seen)) == len(seen) == cycles + episodes
+    assert counts["/clock"] == cycles and counts["/keepaway/episodes"] == episodes
+
+    with AnyReader([bag]) as reader:
+        by_topic = {c.topic: c for c in reader.connections}
+        assert {t: c.msgtype for t, c in by_topic.items()} == EXPECTED
+        assert by_topic["/keepaway/keeper_1/state"].msgcount == cycles + episodes
+        summaries = [reader.deserialize(raw, conn.msgtype) for conn, _, raw in
+                     reader.messages(connections=[by_topic["/keepaway/episodes"]])]
+    assert [s.duration_cycles for s in summaries] == end["durations"]
+
+
+def test_sigkilled_recorder_bag_is_recovered(procs, policy_keepers, tmp_path):
+    bag = tmp_path / "killed.mcap"
+    recorder, end = record_run(procs, bag, 6, 10, "--chunk-size", "16384")
+    time.sleep(2.0)  # let the recorder take what it was sent
+    recorder.kill()
+    recorder.wait()
+    with pytest.raises(BagError):
+        BagReader(bag).topics  # an unfinished file: strict readers refuse it
+    out = tmp_path / "recovered.mcap"
+    result = subprocess.run([sys.executable, "-m", "transfer_tools.cli.recover", str(bag), "-o",
+                             str(out)], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    recovered = int(re.search(r"recovered (\d+) messages", result.stdout).group(1))
+    assert recovered > 0
+    topics = BagReader(out).topics
+    assert sum(t.message_count for t in topics.values()) == recovered
+    states = topics["/keepaway/keeper_0/state"].message_count
+    assert 0 < states <= end["total_cycles"] + end["episodes"]
+    with AnyReader([out]) as reader:
+        assert sum(c.msgcount for c in reader.connections) == recovered
