@@ -6,13 +6,27 @@ PACKAGE = "keepaway"
 # Console executables, installed into lib/keepaway/ so that `ros2 run keepaway NAME` finds them.
 EXECUTABLES = {
     "render": "keepaway_sim.cli.render:main",
+    "sim_benchmark": "keepaway_sim.cli.benchmark:main",
     "train": "keeper_agents.cli.train:main",
+    "simulator": "keepaway_sim.ros.simulator_node:main",
+    "keeper": "keeper_agents.ros.keeper_node:main",
+    "recorder": "transfer_tools.ros.recorder_node:main",
+    "bringup": "keepaway_sim.ros.bringup:main",
+    "demo": "keepaway_sim.ros.demo:main",
+    "transfer": "transfer_tools.cli.transfer:main",
+    "collect": "transfer_tools.cli.collect:main",
+    "recover": "transfer_tools.cli.recover:main",
+    "replay": "transfer_tools.ros.replay_node:main",
 }
 
 setup(
     name=PACKAGE,
     version="0.1.0",
     packages=find_packages(include=["keepaway_sim*", "keeper_agents*", "transfer_tools*"]),
+    package_data={
+        "transfer_tools": ["mappings/*.json"],
+        "keepaway_sim.ros": ["fastdds_profile.xml"],
+    },
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
