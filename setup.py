@@ -17,6 +17,7 @@ EXECUTABLES = {
     "collect": "transfer_tools.cli.collect:main",
     "recover": "transfer_tools.cli.recover:main",
     "replay": "transfer_tools.ros.replay_node:main",
+    "offline_keeper": "keeper_agents.ros.offline_keeper:main",
 }
 
 setup(

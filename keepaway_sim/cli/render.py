@@ -1,7 +1,9 @@
 """Render a Keepaway episode to an animated GIF and a PNG strip (module entry point of render).
 
-Wired as ``ros2 run keepaway render``. Example:
+Wired as ``ros2 run keepaway render``. Either plays an episode in-process, or, given a BAG,
+renders a recorded episode from the simulator's field markers in it. Examples:
     python -m keepaway_sim.cli.render --task 3v2 --policy hand_coded --seed 0 --out-dir runs/render
+    ros2 run keepaway render runs/demo/run.mcap --episode 3
 """
 
 from __future__ import annotations
@@ -18,19 +20,23 @@ from keepaway_sim.task import TaskConfig
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="render", description=__doc__.splitlines()[0])
+    p.add_argument("bag", nargs="?", help="render a recorded episode of this MCAP bag instead "
+                   "(its /keepaway/field markers; --task/--policy/--seed are then unused)")
     p.add_argument("--task", default="3v2", help="N keepers 'v' M takers, e.g. 3v2, 4v3")
     p.add_argument("--region", type=float, default=20.0, help="region side in metres")
     p.add_argument("--policy", default="hand_coded", choices=sorted(POLICIES),
                    help="keeper policy")
     p.add_argument("--seed", type=int, default=0, help="game seed")
-    p.add_argument("--episode", type=int, default=0, help="which episode of the seed to render")
+    p.add_argument("--episode", type=int, default=0,
+                   help="which episode of the seed (or of the bag) to render")
     p.add_argument("--no-noise", action="store_true", help="switch physics noise off")
     p.add_argument("--max-cycles", type=int, default=600, help="stop rendering after this many")
     p.add_argument("--out-dir", default="runs/render", help="output directory")
     p.add_argument("--gif", default=None, help="GIF path (default: <out-dir>/<name>.gif)")
     p.add_argument("--strip", default=None, help="PNG strip path (default: <out-dir>/<name>.png)")
     p.add_argument("--panels", type=int, default=8, help="snapshots in the PNG strip")
-    p.add_argument("--fps", type=int, default=10, help="GIF frames per second (10 = real time)")
+    p.add_argument("--fps", type=int, default=None,
+                   help="GIF frames per second (default: real time)")
     p.add_argument("--no-gif", action="store_true", help="only write the PNG strip")
     return p
 
@@ -38,10 +44,11 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Render one episode; prints the files written and the episode's outcome."""
     args = build_parser().parse_args(argv)
+    if args.bag is not None:
+        return render_bag(args)
     try:
         task = TaskConfig.from_name(args.task, args.region)
-        if args.episode < 0 or args.max_cycles < 1 or args.panels < 1 or args.fps < 1:
-            raise ValueError("--episode must be >= 0; --max-cycles, --panels, --fps >= 1")
+        check_counts(args)
         game = KeepawayGame(task, seed=args.seed, noise=not args.no_noise)
         policy = make_policy(args.policy, task, args.seed)
         for _ in range(args.episode):
@@ -51,7 +58,23 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         print(f"render: error: {exc}", file=sys.stderr)
         return 2
-    name = f"keepaway_{task.name}_{args.policy}_seed{args.seed}_ep{args.episode}"
+    write(args, frames, f"keepaway_{task.name}_{args.policy}_seed{args.seed}_ep{args.episode}",
+          args.fps or 10)
+    last = frames[-1]
+    print(f"episode {last['episode']}: {last['cycle'] / 10:.1f} s, "
+          f"{last['end_reason'] or 'not finished'} ({len(frames)} frames)")
+    return 0
+
+
+def check_counts(args) -> None:
+    """ValueError unless the episode and the counts are in range."""
+    if args.episode < 0 or args.max_cycles < 1 or args.panels < 1 or (
+            args.fps is not None and args.fps < 1):
+        raise ValueError("--episode must be >= 0; --max-cycles, --panels, --fps >= 1")
+
+
+def write(args, frames: list[dict], name: str, fps: int) -> None:
+    """The PNG strip and (unless --no-gif) the GIF; prints their paths."""
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
     strip = Path(args.strip) if args.strip else out / f"{name}.png"
@@ -59,11 +82,26 @@ def main(argv: list[str] | None = None) -> int:
     print(f"strip: {strip}")
     if not args.no_gif:
         gif = Path(args.gif) if args.gif else out / f"{name}.gif"
-        save_gif(frames, str(gif), fps=args.fps)
+        save_gif(frames, str(gif), fps=fps)
         print(f"gif: {gif}")
+
+
+def render_bag(args) -> int:
+    """Render episode --episode of a recorded bag from its field markers (no ROS needed)."""
+    from transfer_tools.bag import BagError
+    from transfer_tools.recorded_episodes import episode_frames, frame_spacing_cycles
+    try:
+        check_counts(args)
+        frames = episode_frames(args.bag, args.episode)[:args.max_cycles]
+    except (BagError, ValueError, OSError) as exc:
+        print(f"render: error: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 1
+    spacing = frame_spacing_cycles(frames)
+    write(args, frames, f"{Path(args.bag).stem}_ep{args.episode}",
+          args.fps or max(1, round(10 / spacing)))
     last = frames[-1]
-    print(f"episode {last['episode']}: {last['cycle'] / 10:.1f} s, "
-          f"{last['end_reason'] or 'not finished'} ({len(frames)} frames)")
+    print(f"episode {args.episode} of {args.bag}: {len(frames)} frames, one per {spacing} "
+          f"cycle(s), to {last['cycle'] / 10:.1f} s, {last['end_reason'] or 'not finished'}")
     return 0
 
 

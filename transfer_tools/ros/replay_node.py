@@ -1,0 +1,321 @@
+"""`ros2 run keepaway replay BAG`: publish a recorded MCAP bag back onto its topics (issue 8).
+
+The recorded CDR bytes go out on their original topics with their original types, in bag order,
+at the recorded simulated pace (x --rate, or --fast), /clock included, so use_sim_time nodes
+follow. Pause/resume: service /keepaway_replay/pause (std_srvs/SetBool, data=true pauses).
+After each pass, once every subscriber acknowledged it, an end marker goes out on
+/keepaway_replay/end (std_msgs/String, JSON {"pass", "messages", "topics": {topic: count}}).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import time
+from dataclasses import dataclass
+
+NODE = "keepaway_replay"
+END_TOPIC = f"/{NODE}/end"
+PAUSE_SERVICE = f"/{NODE}/pause"
+ACK_EVERY = 200  # messages between waits for every subscriber's acknowledgement
+MIN_DEPTH = 1000  # publisher history: more than ACK_EVERY, so a lagging reader loses nothing
+ACK_TIMEOUT_S = 30.0
+DISCOVERY_GRACE_S = 1.0  # after the publishers see their subscribers, for the reverse direction
+
+
+@dataclass(frozen=True)
+class ReplayConfig:
+    """What the replay is run with."""
+
+    bag: str = ""
+    """the .mcap bag to replay"""
+    topics: tuple[str, ...] = ()
+    """only these topics (/clock among them to keep simulated time); () = all"""
+    rate: float = 1.0
+    """times the recorded (simulated) pace"""
+    fast: bool = False
+    """as fast as the subscribers take it"""
+    start_s: float | None = None
+    """first simulated time, s"""
+    end_s: float | None = None
+    """last simulated time, s"""
+    episodes: tuple[int, int] | None = None
+    """first and last episode (inclusive)"""
+    loop: bool = False
+    """start again at the end, until interrupted"""
+    wait_subscribers: int = 0
+    """wait until every replayed topic has this many subscribers"""
+    wait_timeout_s: float = 30.0
+    """give up waiting for subscribers after this long (then replay anyway)"""
+    progress_every_s: float = 2.0
+    """seconds between progress lines (0: none)"""
+
+
+def strip_ros_args(argv: list[str]) -> list[str]:
+    """Drop `--ros-args ... [--]` (rclpy's own arguments) without importing rclpy."""
+    if "--ros-args" not in argv:
+        return list(argv)
+    i = argv.index("--ros-args")
+    end = argv.index("--", i) + 1 if "--" in argv[i:] else len(argv)
+    return argv[:i] + argv[end:]
+
+
+def parse_args(argv: list[str] | None) -> ReplayConfig:
+    """Parse the command line (no ROS needed, so --help works anywhere); exits 2 if bad."""
+    from transfer_tools.cli.common import episode_range
+    p = argparse.ArgumentParser(prog="replay", description=__doc__.splitlines()[0])
+    p.add_argument("bag", help="bag file (.mcap)")
+    p.add_argument("--topics", nargs="+", default=[], metavar="TOPIC",
+                   help="only these topics (default: all, /clock included)")
+    pace = p.add_mutually_exclusive_group()
+    pace.add_argument("--rate", type=float, default=1.0, help="times the recorded pace")
+    pace.add_argument("--fast", action="store_true", help="as fast as possible")
+    p.add_argument("--start", type=float, dest="start_s", metavar="S",
+                   help="first simulated time, s")
+    p.add_argument("--end", type=float, dest="end_s", metavar="S", help="last simulated time, s")
+    p.add_argument("--episodes", type=episode_range, metavar="A:B",
+                   help="episode range FIRST:LAST (inclusive)")
+    p.add_argument("--loop", action="store_true", help="replay again and again")
+    p.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
+                   help="wait until each replayed topic has N subscribers")
+    p.add_argument("--wait-timeout", type=float, default=30.0, dest="wait_timeout_s",
+                   metavar="S", help="seconds to wait for them (default %(default)s)")
+    p.add_argument("--progress-every", type=float, default=2.0, dest="progress_every_s",
+                   metavar="S", help="seconds between progress lines (0: none)")
+    args = p.parse_args(strip_ros_args(sys.argv[1:] if argv is None else argv))
+    if not args.rate > 0:
+        p.error(f"--rate must be > 0, got {args.rate}")
+    if args.wait_subscribers < 0 or args.wait_timeout_s < 0 or args.progress_every_s < 0:
+        p.error("--wait-subscribers, --wait-timeout and --progress-every must be >= 0")
+    return ReplayConfig(**{**vars(args), "topics": tuple(args.topics)})
+
+
+def open_plan(cfg: ReplayConfig, warn):
+    """Check the bag and the options; skip (and `warn` about) types that are not installed."""
+    from transfer_tools.bag import BagReader
+    from transfer_tools.replay_schedule import ReplayOptions, plan_replay
+    from transfer_tools.ros.recorder_node import message_class
+
+    reader = BagReader(cfg.bag)
+    info = reader.topics
+    skip = []
+    for topic in cfg.topics or sorted(info):
+        if topic not in info:
+            continue  # plan_replay names it
+        try:
+            message_class(info[topic].type_name)
+        except (ImportError, AttributeError, ValueError):
+            warn(f"skipping {topic}: message type {info[topic].type_name} is not installed")
+            skip.append(topic)
+    first, last = cfg.episodes or (None, None)
+    return plan_replay(reader, ReplayOptions(cfg.topics, tuple(skip), cfg.start_s, cfg.end_s,
+                                             first, last))
+
+
+def publisher_qos(metadata: dict[str, str]):
+    """The recorded publisher's reliability and durability, with a history deep enough."""
+    import yaml
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    try:
+        offered = yaml.safe_load(metadata.get("offered_qos_profiles") or "[]") or []
+        first = offered[0] if isinstance(offered, list) and offered else {}
+    except yaml.YAMLError:
+        first = {}
+    best_effort = str(first.get("reliability", "")).lower() in ("best_effort", "2")
+    latched = str(first.get("durability", "")).lower() in ("transient_local", "1")
+    depth = max(int(first.get("depth", 0) or 0), MIN_DEPTH)
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.BEST_EFFORT if best_effort
+                      else ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
+                      else DurabilityPolicy.VOLATILE)
+
+
+class ReplayNode:
+    """Wires one raw publisher per replayed topic, the end marker and the pause service."""
+
+    def __init__(self, plan, cfg: ReplayConfig):
+        from rclpy.node import Node
+        from rclpy.qos import DurabilityPolicy, QoSProfile
+        from std_msgs.msg import String
+        from std_srvs.srv import SetBool
+
+        from transfer_tools.replay_schedule import Pacer
+        from transfer_tools.ros.recorder_node import message_class
+
+        self.plan, self.cfg = plan, cfg
+        self.node = node = Node(NODE)
+        info = plan.reader.topics
+        self.pubs = {t: node.create_publisher(message_class(ty), t,
+                                              publisher_qos(info[t].metadata))
+                     for t, ty in plan.topics.items()}
+        self.end_pub = node.create_publisher(
+            String, END_TOPIC, QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.end_msg = String()
+        self.pause_srv = node.create_service(SetBool, PAUSE_SERVICE, self.on_pause)
+        self.pacer = Pacer(None if cfg.fast else cfg.rate)
+        self.sim_ns = 0
+
+    def on_pause(self, request, response):
+        """SetBool: data=true pauses, false resumes; saying where the replay is."""
+        now = time.monotonic()
+        changed = self.pacer.pause(now) if request.data else self.pacer.resume(now)
+        state = "paused" if self.pacer.paused else "playing"
+        response.success = True
+        response.message = (f"{state} at simulated time {self.sim_ns / 1e9:.1f} s"
+                            + ("" if changed else f" (already {state})"))
+        self.node.get_logger().info(response.message)
+        return response
+
+    def publish(self, item) -> None:
+        """The recorded bytes, unchanged, on the recorded topic."""
+        self.sim_ns = item.sim_ns
+        self.pubs[item.topic].publish(item.data)
+
+    def wait_acked(self, topics) -> bool:
+        """Block until every subscriber acknowledged what these topics published."""
+        return all(self.pubs[t].wait_for_all_acked(rclpy_seconds(ACK_TIMEOUT_S)) for t in topics)
+
+    def publish_end(self, passes: int, counts: dict[str, int]) -> None:
+        self.end_msg.data = json.dumps({"pass": passes, "messages": sum(counts.values()),
+                                        "topics": counts})
+        self.end_pub.publish(self.end_msg)
+
+
+class Replay:
+    """The replay loop: pace, publish, keep subscribers in step, report progress."""
+
+    def __init__(self, rn: ReplayNode, loop, say):
+        from transfer_tools.replay_schedule import ReplayProgress
+        self.rn, self.loop, self.say = rn, loop, say
+        self.progress = ReplayProgress()
+        self.stop = False
+        self.next_line = time.monotonic() + rn.cfg.progress_every_s
+
+    def request_stop(self, *_args) -> None:
+        self.stop = True
+
+    def wait_for_subscribers(self, n: int, timeout_s: float) -> None:
+        deadline = time.monotonic() + timeout_s
+        pubs = self.rn.pubs
+        while not self.stop and time.monotonic() < deadline and any(
+                p.get_subscription_count() < n for p in pubs.values()):
+            self.loop.spin_once(0.05)
+        short = sorted(t for t, p in pubs.items() if p.get_subscription_count() < n)
+        if short:
+            self.say(f"warning: fewer than {n} subscribers on {', '.join(short)}; replaying")
+        grace = time.monotonic() + DISCOVERY_GRACE_S
+        while time.monotonic() < grace and not self.stop:
+            self.loop.spin_once(0.05)
+
+    def wait_until_due(self, item) -> None:
+        pacer = self.rn.pacer
+        while not self.stop:
+            wait = pacer.wait_s(item.sim_ns, time.monotonic())
+            if wait <= 0:
+                return
+            self.loop.spin_once(min(wait, 0.1))
+
+    def run_pass(self) -> dict[str, int]:
+        """One pass over the schedule; topic -> messages published."""
+        from transfer_tools.replay_schedule import schedule
+        rn, progress, cfg = self.rn, self.progress, self.rn.cfg
+        rn.pacer.restart()
+        counts: dict[str, int] = {}
+        unacked: set[str] = set()
+        for item in schedule(rn.plan):
+            self.wait_until_due(item)
+            if self.stop:
+                break
+            rn.publish(item)
+            progress.add(item)
+            counts[item.topic] = counts.get(item.topic, 0) + 1
+            unacked.add(item.topic)
+            if progress.messages % ACK_EVERY == 0:
+                self.sync(unacked)
+                self.loop.spin_once(0.0)  # serve pause requests in --fast too
+            if cfg.progress_every_s and time.monotonic() >= self.next_line:
+                self.say(progress.line())
+                self.next_line = time.monotonic() + cfg.progress_every_s
+        self.sync(unacked)
+        return counts
+
+    def sync(self, topics: set[str]) -> None:
+        if topics and not self.rn.wait_acked(sorted(topics)):
+            self.say(f"warning: a subscriber of {', '.join(sorted(topics))} did not acknowledge "
+                     f"within {ACK_TIMEOUT_S:.0f} s")
+        topics.clear()
+
+    def run(self) -> float:
+        """Every pass (one, or until stopped with --loop); the wall time spent playing."""
+        t0 = time.monotonic()
+        while not self.stop:
+            counts = self.run_pass()
+            if self.stop:
+                break
+            self.progress.passes += 1
+            self.rn.publish_end(self.progress.passes, counts)
+            if not self.rn.cfg.loop:
+                break
+        wall = time.monotonic() - t0
+        self.rn.end_pub.wait_for_all_acked(rclpy_seconds(5.0))
+        return wall
+
+
+def rclpy_seconds(seconds: float):
+    from rclpy.duration import Duration
+    return Duration(nanoseconds=int(seconds * 1e9))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: replay the bag; 0 at its end, 1 for a bad bag, 130 if interrupted."""
+    cfg = parse_args(argv)
+
+    def say(text: str) -> None:
+        print(f"replay: {text}", file=sys.stderr if text.startswith(("warning", "error"))
+              else sys.stdout, flush=True)
+
+    from transfer_tools.bag import BagError
+    try:
+        plan = open_plan(cfg, lambda text: say(f"warning: {text}"))
+    except (BagError, OSError) as e:
+        say(f"error: {str(e).splitlines()[0]}")
+        return 1
+    if not plan.topics:
+        say(f"error: {cfg.bag}: nothing to replay (no topic of an installed type selected)")
+        return 1
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    from keepaway_sim.ros.topics import use_fast_dds_profile
+    from keepaway_sim.ros.wait_loop import WaitLoop
+
+    use_fast_dds_profile()
+    rclpy.init(args=sys.argv if argv is None else ["replay", *argv],
+               signal_handler_options=SignalHandlerOptions.NO)
+    rn = ReplayNode(plan, cfg)
+    loop = WaitLoop(rn.node)
+    replay = Replay(rn, loop, say)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, replay.request_stop)
+    pace = "as fast as possible" if cfg.fast else f"at {cfg.rate:g}x the recorded pace"
+    say(f"{plan.reader.path}: {plan.total} messages on {len(plan.topics)} topics, {pace}"
+        + (", looping" if cfg.loop else ""))
+    try:
+        if cfg.wait_subscribers:
+            replay.wait_for_subscribers(cfg.wait_subscribers, cfg.wait_timeout_s)
+        wall = replay.run()
+    finally:
+        loop.close()
+        rn.node.destroy_node()
+        rclpy.try_shutdown()
+    p = replay.progress
+    say(f"{'interrupted' if replay.stop else 'done'}: {p.line()}; {p.passes} complete "
+        f"pass(es) in {wall:.2f} s wall time")
+    return 130 if replay.stop else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
