@@ -1,0 +1,27 @@
+"""Concurrent test runs never share a ROS domain: a claimed id is skipped by the next claimant."""
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import conftest
+
+
+def test_this_run_owns_its_domain():
+    assert os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert int(os.environ["ROS_DOMAIN_ID"]) in conftest.DOMAINS
+
+
+@pytest.mark.skipif(not hasattr(conftest, "_LOCK"), reason="ROS_DOMAIN_ID was set from outside")
+def test_another_process_asking_for_our_domain_gets_another():
+    script = textwrap.dedent(f"""
+        import sys
+        sys.path.insert(0, {os.path.dirname(conftest.__file__)!r})
+        import conftest
+        print(conftest.claim_domain(first={conftest._DOMAIN})[0])
+    """)
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                         timeout=60, check=True).stdout
+    assert int(out) in conftest.DOMAINS and int(out) != conftest._DOMAIN
