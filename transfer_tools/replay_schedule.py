@@ -122,16 +122,11 @@ def plan_replay(reader: BagReader, options: ReplayOptions) -> ReplayPlan:
 
 
 def _has_episode_field(reader: BagReader, type_name: str) -> bool:
-    schema = _schema(reader, type_name)
-    if schema is None:
+    text = reader.schema_text(type_name)
+    if text is None:
         return False
-    main = schema.data.decode(errors="replace").split("\n" + "=" * 80, 1)[0]
+    main = text.split("\n" + "=" * 80, 1)[0]
     return bool(_EPISODE_FIELD.search(main))
-
-
-def _schema(reader: BagReader, type_name: str):
-    """The bag's schema record of a type (BagReader has no public accessor for it yet)."""
-    return next((s for s in reader._schemas.values() if s.name == type_name), None)
 
 
 def schedule(plan: ReplayPlan) -> Iterator[Scheduled]:
@@ -194,9 +189,8 @@ def _episode_field(reader: BagReader, decoders: dict, m) -> int:
     decoder = decoders.get(m.type_name)
     if decoder is None:
         from mcap_ros2._dynamic import generate_dynamic
-        schema = _schema(reader, m.type_name)
         decoder = decoders[m.type_name] = generate_dynamic(
-            schema.name, schema.data.decode())[schema.name]
+            m.type_name, reader.schema_text(m.type_name))[m.type_name]
     return int(decoder(m.data).episode)
 
 

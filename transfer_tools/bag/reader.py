@@ -116,6 +116,11 @@ class BagReader:
                                       self._counts.get(cid, 0), dict(ch.metadata))
         return out
 
+    def schema_text(self, type_name: str) -> str | None:
+        """The bag's ros2msg definition of a type (with nested definitions), None if absent."""
+        schema = next((s for s in self._schemas.values() if s.name == type_name), None)
+        return schema.data.decode(errors="replace") if schema is not None else None
+
     @property
     def _channel_of(self) -> dict[str, int]:
         return {ch.topic: cid for cid, ch in self._channels.items()}
