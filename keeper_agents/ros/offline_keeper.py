@@ -126,11 +126,9 @@ def select_tuples(messages: list, cfg: OfflineConfig) -> list:
 
 def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     """Train the target from Experience messages exactly as `transfer` does; (result, path)."""
-    from keeper_agents.representations import load_representation, make_representation
-    from keepaway_sim import TaskConfig
     from transfer_tools.errors import NoExperienceError
     from transfer_tools.experience import from_messages
-    from transfer_tools.methods import get_method
+    from transfer_tools.offline_run import TransferSpec, run_transfer
 
     origin = ", ".join(f"/keepaway/{a}/experience" for a in cfg.agents)
     if not messages:
@@ -141,21 +139,10 @@ def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     exp = from_messages(chosen, origin)
     used = sorted(set(exp.representation[exp.decisions].tolist()))
     say(f"received {origin}: {exp.summary()}; acted: {', '.join(used)}")
-    method, source = get_method(cfg.method), None
-    if cfg.source.endswith(".npz"):
-        source = load_representation(cfg.source)
-    elif cfg.source and set(used) != {cfg.source}:
-        raise ValueError(f"{origin}: recorded by {used}, not {cfg.source!r}")
-    task = TaskConfig.from_name(cfg.target_task or exp.task,
-                                cfg.region_size_m or exp.region_size_m)
-    params = dict(cfg.params)
-    if cfg.mapping:
-        params["mapping"] = cfg.mapping
-    target = make_representation(cfg.target, task, cfg.target_params, cfg.seed)
-    say(f"{method.name} ({method.algorithm}): target {target.name} for {task.name}")
-    result = method.run(target, exp, source, params, None)
-    say(f"fit: {result.summary()}")
-    out = cfg.out or str(Path("checkpoints") / f"{cfg.agents[0]}_{method.name}.npz")
+    spec = TransferSpec(cfg.method, cfg.target, cfg.target_params, cfg.target_task,
+                        cfg.region_size_m, cfg.params, cfg.mapping, cfg.source, cfg.seed)
+    result = run_transfer(spec, exp, origin, say)
+    out = cfg.out or str(Path("checkpoints") / f"{cfg.agents[0]}_{cfg.method}.npz")
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     return result, Path(result.target.save(out))
 

@@ -7,14 +7,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
-from keeper_agents.representations import load_representation, make_representation
 from keeper_agents.representations.registry import REGISTRY
-from keepaway_sim import TaskConfig
 from transfer_tools.cli.common import episode_range, json_dict, run_cli
 from transfer_tools.experience import read_experience
-from transfer_tools.methods import METHODS, get_method
+from transfer_tools.methods import METHODS
+from transfer_tools.offline_run import TransferSpec, run_transfer
 
 
 def parser() -> argparse.ArgumentParser:
@@ -62,37 +60,18 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
 
     def body() -> int:
-        method = get_method(args.method)
-        exp, source = None, None
+        exp = None
         if args.bag:
             exp = read_experience(args.bag, args.agent, args.episodes, args.last)
             used = sorted(set(exp.representation[exp.decisions].tolist()))
             print(f"read {args.bag}: {exp.summary()}; acted: {', '.join(used)}")
-        elif method.needs_experience:
-            raise ValueError(f"method {method.name} needs --bag")
-        if args.source and Path(args.source).suffix == ".npz":
-            source = load_representation(args.source)
-            print(f"source {args.source}: {source.name} for {source.task.name}")
-        elif args.source and exp is not None:
-            used = set(exp.representation[exp.decisions].tolist())
-            if used != {args.source}:
-                raise ValueError(f"{args.bag}: recorded by {sorted(used)}, not {args.source!r}")
-        task_name = args.target_task or (exp.task if exp is not None else
-                                         source.task.name if source is not None else "3v2")
-        region = args.region_size or (exp.region_size_m if exp is not None else
-                                      source.task.region_size_m if source is not None else 20.0)
-        task = TaskConfig.from_name(task_name, region)
-        params = dict(args.params)
-        if args.mapping:
-            params["mapping"] = args.mapping
-        target = make_representation(args.target, task, args.target_params, args.seed)
-        print(f"{method.name} ({method.algorithm}): {method.description}; target "
-              f"{target.name} for {task.name}")
-        result = method.run(target, exp, source, params,
-                            _progress(not args.quiet, f"{method.name} -> {target.name}"))
-        print(f"fit: {result.summary()}")
+        spec = TransferSpec(args.method, args.target, args.target_params, args.target_task or "",
+                            args.region_size or 0.0, args.params, args.mapping or "",
+                            args.source or "", args.seed)
+        label = f"{args.method} -> {args.target}"
+        result = run_transfer(spec, exp, args.bag or "", print, _progress(not args.quiet, label))
         path = result.target.save(args.out)
-        print(f"wrote checkpoint {path} ({result.target.name}, task {task.name})")
+        print(f"wrote checkpoint {path} ({result.target.name}, task {result.target.task.name})")
         return 0
 
     return run_cli("transfer", body)
