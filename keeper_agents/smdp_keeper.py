@@ -14,8 +14,9 @@ import numpy as np
 
 from keeper_agents.representations.base import Representation
 
-# hook(state, action, reward, q_values, terminal): one experience tuple per decision, one
-# terminal tuple (state/action None) carrying the final reward; see docs/architecture.md.
+# hook(state, action, reward, q_values, terminal): one experience tuple per decision (q_values:
+# those the action was chosen from, before the update it triggers), one terminal tuple
+# (state/action None) carrying the final reward; see docs/architecture.md.
 ExperienceHook = Callable[[np.ndarray | None, int | None, int, np.ndarray | None, bool], None]
 
 
@@ -44,14 +45,16 @@ class SmdpKeeper:
         """Choose an action; learn from the previous decision (reward = cycles since it)."""
         state = np.array(state, dtype=np.float64)
         with self._lock:
-            rep = self._rep
-            if self._prev is not None and self.learning:
-                action = int(rep.act_and_learn(self._prev[0], self._prev[1], reward, state))
-            else:
-                action = int(rep.act(state))
-            if self.on_experience is not None:
-                self.on_experience(state, action, reward if self._prev is not None else 0,
-                                   rep.q_values(state), False)
+            rep, learn = self._rep, self._prev is not None and self.learning
+            if self.on_experience is None:
+                action = int(rep.act_and_learn(self._prev[0], self._prev[1], reward, state)
+                             if learn else rep.act(state))
+            else:  # the hook gets the Q-values the action was chosen from (before learning)
+                action, q = (rep.act_and_learn_with_q(self._prev[0], self._prev[1], reward, state)
+                             if learn else rep.act_with_q(state))
+                action = int(action)
+                self.on_experience(state, action, reward if self._prev is not None else 0, q,
+                                   False)
             self._prev = (state, action)
             self.decisions += 1
             return action
@@ -68,6 +71,11 @@ class SmdpKeeper:
             self._prev = None
             if notify:
                 self._rep.end_episode(duration_cycles)
+
+    def reset(self) -> None:
+        """Drop the unfinished trajectory without learning from it (its episode end was missed)."""
+        with self._lock:
+            self._prev = None
 
     def swap(self, new: Representation, keep_trajectory: bool = True) -> Representation:
         """Atomically replace the representation (between two decisions); returns the old one.

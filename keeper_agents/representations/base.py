@@ -115,6 +115,17 @@ class Representation(ABC):
         self.learn(prev_state, prev_action, reward, state, action)
         return action
 
+    def act_with_q(self, state: np.ndarray) -> tuple[int, np.ndarray | None]:
+        """act(state) and the Q(s, .) it chose from (None for policy-search representations)."""
+        return self.act(state), self.q_values(state)
+
+    def act_and_learn_with_q(self, prev_state, prev_action: int, reward: float,
+                             state) -> tuple[int, np.ndarray | None]:
+        """act_and_learn, also returning the Q(s, .) the action was chosen from (pre-update)."""
+        action, q = self.act_with_q(state)
+        self.learn(prev_state, prev_action, reward, state, action)
+        return action, q
+
     def end_episode(self, duration_cycles: int) -> None:
         """Called once per finished episode with its duration (cycles)."""
 
@@ -173,9 +184,24 @@ class ValueRepresentation(Representation):
             return int(self.rng.integers(self.n_actions))
         return self.greedy(self._q_for_action_choice(state))
 
+    def act_with_q(self, state: np.ndarray) -> tuple[int, np.ndarray]:
+        if self.explore and self.rng.random() < self.epsilon:
+            action = int(self.rng.integers(self.n_actions))
+            return action, self.q_values(state)
+        q = self._q_for_action_choice(state)
+        return self.greedy(q), np.array(q, dtype=np.float64)
+
     @abstractmethod
     def update_toward(self, state: np.ndarray, action: int, target: float) -> float:
         """One supervised step of Q(state, action) toward `target`; returns the error before."""
+
+    offline_batch: ClassVar[int] = 1
+    """tuples per train_toward step: 1 = update_toward per tuple, more = update_toward_batch"""
+
+    def update_toward_batch(self, states, actions, targets) -> np.ndarray:
+        """One supervised step on a minibatch; returns the errors before (default: per tuple)."""
+        return np.array([self.update_toward(s, int(a), float(t))
+                         for s, a, t in zip(states, actions, targets)])
 
     def train_toward(self, states, actions, targets, passes: int = 1,
                      shuffle: bool = True) -> float:
@@ -189,6 +215,12 @@ class ValueRepresentation(Representation):
         for _ in range(passes):
             order = self.rng.permutation(len(states)) if shuffle else np.arange(len(states))
             sq = 0.0
+            if self.offline_batch > 1:
+                for j in range(0, len(order), self.offline_batch):
+                    b = order[j:j + self.offline_batch]
+                    err = self.update_toward_batch(states[b], actions[b], targets[b])
+                    sq += float(np.dot(err, err))
+                continue
             for i in order:
                 sq += self.update_toward(states[i], int(actions[i]), float(targets[i])) ** 2
         return float(np.sqrt(sq / max(len(states), 1)))

@@ -22,6 +22,7 @@ import numpy as np
 
 from keeper_agents.representations.base import Representation
 from keeper_agents.representations.input_scaling import default_input_scale
+from keeper_agents.representations.neat_batch import BatchNetwork
 
 CYCLE_S = 0.1  # one simulator cycle in seconds
 PolicyFn = Callable[[np.ndarray], np.ndarray]
@@ -219,11 +220,11 @@ class NeatPolicy(Representation):
     def policy(self, genome=None) -> PolicyFn:
         """states (N, n_inputs) -> actions (N,) of a genome (default: the acting one)."""
         net = self.network(genome) if genome is not None else self._acting_network()
-        scale = self.input_scale
+        batch, scale = BatchNetwork(net), self.input_scale
 
         def act_many(states: np.ndarray) -> np.ndarray:
             x = np.atleast_2d(np.asarray(states, dtype=np.float64)) / scale
-            return np.array([int(np.argmax(net.activate(row.tolist()))) for row in x])
+            return np.argmax(batch.activate_many(x), axis=1)
         return act_many
 
     def act(self, state: np.ndarray) -> int:

@@ -66,6 +66,7 @@ class NeuralNet(ValueRepresentation):
 
     name = "nn"
     Params = NnParams
+    offline_batch = 16  # tuples per offline (train_toward) step; online Sarsa stays per tuple
 
     def __init__(self, task, params=None, seed: int = 0):
         super().__init__(task, params, seed)
@@ -132,6 +133,39 @@ class NeuralNet(ValueRepresentation):
             b += lr * delta
         self._cache = None
         return float(err) * self.params.q_scale
+
+    def update_toward_batch(self, states, actions, targets) -> np.ndarray:
+        """One SGD step on the minibatch's summed loss (learning_rate per tuple, as `_step`);
+        returns target - Q before, per tuple."""
+        x = np.asarray(states, dtype=np.float64) * self._inv_scale
+        actions = np.asarray(actions, dtype=np.int64)
+        inputs, pre = [], []
+        for w, b in self._layers[:-1]:
+            inputs.append(x)
+            z = x @ w.T + b
+            pre.append(z)
+            x = self._act(z)
+        inputs.append(x)
+        w_top, b_top = self._layers[-1]
+        rows = np.arange(len(actions))
+        err = np.asarray(targets, dtype=np.float64) / self.params.q_scale - \
+            (x @ w_top.T + b_top)[rows, actions]
+        e = np.zeros((len(actions), len(b_top)))
+        e[rows, actions] = err
+        lr = self.params.learning_rate
+        grads = [(len(self._layers) - 1, e)]
+        g = e @ w_top  # weights before the step
+        for i in range(len(self._layers) - 2, -1, -1):
+            delta = g * self._dact(pre[i], inputs[i + 1])
+            grads.append((i, delta))
+            if i > 0:
+                g = delta @ self._layers[i][0]
+        for i, delta in grads:
+            w, b = self._layers[i]
+            w += lr * (delta.T @ inputs[i])
+            b += lr * delta.sum(axis=0)
+        self._cache = None
+        return err * self.params.q_scale
 
     def learn(self, state, action, reward, next_state, next_action) -> None:
         target = float(reward)

@@ -2,19 +2,44 @@
 
 from __future__ import annotations
 
+import importlib
 import os
+from collections.abc import Iterator, Mapping
 
 from keeper_agents.checkpoint import CheckpointError, read_checkpoint
 from keeper_agents.representations.base import Representation, task_from_dict, task_to_dict
-from keeper_agents.representations.cmac import Cmac
-from keeper_agents.representations.cmac2d import Cmac2d
-from keeper_agents.representations.neat_policy import NeatPolicy
-from keeper_agents.representations.nn import NeuralNet
-from keeper_agents.representations.rbf import Rbf
 
-REGISTRY: dict[str, type[Representation]] = {
-    cls.name: cls for cls in (Cmac, Cmac2d, Rbf, NeuralNet, NeatPolicy)
-}
+
+class LazyRegistry(Mapping):
+    """name -> class, importing a plugin's module ("module:Class") on first use (torch, neat)."""
+
+    def __init__(self, targets: dict[str, str]):
+        self._targets = dict(targets)
+        self._loaded: dict[str, type[Representation]] = {}
+
+    def __getitem__(self, name: str) -> type[Representation]:
+        if name not in self._loaded:
+            module, _, cls_name = self._targets[name].partition(":")  # KeyError if unknown
+            cls = getattr(importlib.import_module(module), cls_name)
+            assert cls.name == name, (cls, name)
+            self._loaded[name] = cls
+        return self._loaded[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._targets)
+
+    def __len__(self) -> int:
+        return len(self._targets)
+
+
+_PKG = "keeper_agents.representations"
+REGISTRY: Mapping[str, type[Representation]] = LazyRegistry({
+    "cmac": f"{_PKG}.cmac:Cmac",
+    "cmac2d": f"{_PKG}.cmac2d:Cmac2d",
+    "rbf": f"{_PKG}.rbf:Rbf",
+    "nn": f"{_PKG}.nn:NeuralNet",
+    "neat": f"{_PKG}.neat_policy:NeatPolicy",
+})
 
 
 def representation_class(name: str | type[Representation]) -> type[Representation]:

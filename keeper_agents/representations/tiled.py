@@ -148,6 +148,16 @@ class TiledValueRepresentation(ValueRepresentation):
         """Fast path of act + learn for lambda = 0 (same results, fewer Python layers)."""
         if self._fill is not None or self.params.lambda_ != 0.0:
             return super().act_and_learn(prev_state, prev_action, reward, state)
+        return self._fast_act_and_learn(prev_state, prev_action, reward, state)[0]
+
+    def act_and_learn_with_q(self, prev_state, prev_action, reward, state):
+        if self._fill is not None or self.params.lambda_ != 0.0:
+            return super().act_and_learn_with_q(prev_state, prev_action, reward, state)
+        action, q = self._fast_act_and_learn(prev_state, prev_action, reward, state)
+        return action, q.copy()
+
+    def _fast_act_and_learn(self, prev_state, prev_action, reward, state):
+        """(action, Q(state, .) it was chosen from) of act + learn; lambda = 0, no fill hook."""
         e = self._entry(state)
         if e[4] != self._version:
             e[3] = tc.linear_q(self.weights, e[0], e[1])
@@ -162,7 +172,7 @@ class TiledValueRepresentation(ValueRepresentation):
         tc.td_update(self.weights, self.is_set, p[0][prev_action], p[1], p[2], self.params.alpha,
                      float(reward) + q[action])
         self._version += 1
-        return action
+        return action, q
 
     def update_toward(self, state, action, target) -> float:
         delta = float(target) - self._q(state, action)

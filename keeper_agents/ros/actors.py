@@ -32,8 +32,7 @@ class LearningActor:
 
     def drop_trajectory(self) -> None:
         """Forget the unfinished trajectory (its episode end was missed)."""
-        if self.keeper.in_episode:
-            self.keeper.swap(self.keeper.representation, keep_trajectory=False)
+        self.keeper.reset()
 
     def swap(self, new):
         return self.keeper.swap(new)

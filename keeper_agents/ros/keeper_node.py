@@ -80,15 +80,11 @@ def parse_args(argv: list[str] | None) -> KeeperConfig:
     return cfg
 
 
-def keeper_seeds(seed: int, n: int) -> list[int]:
-    """Per-keeper seeds derived from the run seed, as the in-process trainer derives them."""
-    return [int(s) for s in np.random.SeedSequence([seed, 4]).generate_state(n)]
-
-
 def build_actor_parts(cfg: KeeperConfig):
     """(task, keeper index, seed, representation or policy) from the config; ValueError if bad."""
     from keepaway_sim import TaskConfig, make_policy
     from keepaway_sim.ros.topics import keeper_index
+    from keeper_agents.trainer import keeper_seeds  # the trainer's seeds; no torch import
 
     task = TaskConfig.from_name(cfg.task, cfg.region_size_m)
     k = keeper_index(cfg.agent)

@@ -81,3 +81,47 @@ def test_runs_are_reproducible_and_isolated_from_global_random(task, states):
         return [genome_to_json(g) for g in rep.population.population.values()]
     assert run(4) == run(4)
     assert run(4) != run(5)
+
+
+def _reference_actions(rep, genome, states):
+    """The old path: neat-python's own FeedForwardNetwork.activate, one row at a time."""
+    net = rep.network(genome)
+    rows = states / rep.input_scale
+    return np.array([int(np.argmax(net.activate(row.tolist()))) for row in rows])
+
+
+@pytest.mark.parametrize("activation", ["tanh", "sigmoid", "relu"])
+def test_batch_network_equals_neat_activate(task, activation):
+    from keeper_agents.representations.neat_batch import BatchNetwork
+    rep = make_representation("neat", task, {"pop_size": 10, "num_hidden": 2,
+                                             "activation": activation, "node_add_prob": 0.9,
+                                             "conn_add_prob": 0.9}, seed=1)
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-2.0, 2.0, size=(300, task.n_state_vars))
+    rep.evolve_offline(lambda policy: float(rng.random()), 3)  # mutate: hidden nodes, links
+    genomes = list(rep.population.population.values())
+    assert any(len(g.nodes) > task.n_actions + 2 for g in genomes)
+    for g in genomes:
+        net = rep.network(g)
+        expect = np.array([net.activate(row.tolist()) for row in x])
+        got = BatchNetwork(net).activate_many(x)
+        np.testing.assert_allclose(got, expect, rtol=1e-13, atol=1e-15)
+        assert np.array_equal(np.argmax(got, axis=1), np.argmax(expect, axis=1))
+
+
+def test_offline_evolution_agrees_with_the_per_row_path(task, monkeypatch):
+    from keeper_agents.representations.neat_policy import NeatPolicy
+    rng = np.random.default_rng(4)
+    states = rng.uniform(0, 15, size=(400, task.n_state_vars))
+    actions = (states[:, 0] > 7).astype(int) + (states[:, 1] > 10)
+    runs = []
+    for batched in (True, False):
+        if not batched:
+            monkeypatch.setattr(NeatPolicy, "policy", lambda self, genome: (
+                lambda xs: _reference_actions(self, genome, xs)))
+        rep = make_representation("neat", task, {"pop_size": 12}, seed=3)
+        seen = []
+        best = rep.evolve_offline(lambda policy: seen.append(np.sum(policy(states) == actions))
+                                  or float(seen[-1]), 4)
+        runs.append((seen, best, genome_to_json(rep.champion())))
+    assert runs[0] == runs[1] and runs[0][1] > 0

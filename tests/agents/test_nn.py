@@ -68,3 +68,41 @@ def test_numpy_step_equals_torch_autograd(task, states, activation):
     rep.update_toward(states[2], 1, 40.0)
     for (name, a), b in zip(rep.net.state_dict().items(), ref.state_dict().values()):
         np.testing.assert_allclose(a.numpy(), b.numpy(), rtol=1e-10, atol=1e-13, err_msg=name)
+
+
+@pytest.mark.parametrize("activation", ["tanh", "sigmoid", "relu"])
+def test_minibatch_step_equals_torch_autograd_of_the_summed_loss(task, states, activation):
+    p = {"hidden": [6, 4], "activation": activation, "learning_rate": 0.2}
+    rep = make_representation("nn", task, p, seed=9)
+    ref = make_representation("nn", task, p, seed=9).net
+    actions, targets = np.array([1, 0, 2, 1, 1]), np.array([40.0, 10.0, 70.0, 5.0, 55.0])
+    x = torch.as_tensor(states[:5]) / rep.input_scale
+    out = ref(x)[torch.arange(5), torch.as_tensor(actions)]
+    loss = (0.5 * (torch.as_tensor(targets) / 100.0 - out) ** 2).sum()
+    loss.backward()
+    with torch.no_grad():
+        for w in ref.parameters():
+            w -= 0.2 * w.grad
+    err = rep.update_toward_batch(states[:5], actions, targets)
+    np.testing.assert_allclose(err, targets - out.detach().numpy() * 100.0, rtol=1e-12)
+    for (name, a), b in zip(rep.net.state_dict().items(), ref.state_dict().values()):
+        np.testing.assert_allclose(a.numpy(), b.numpy(), rtol=1e-10, atol=1e-13, err_msg=name)
+
+
+def test_minibatch_offline_training_fits_as_well_as_per_tuple(task):
+    rng = np.random.default_rng(1)
+    s = rng.uniform(0.0, 20.0, (2000, task.n_state_vars))
+    a = rng.integers(0, 3, 2000)
+    target = 10 + 2 * s[:, 0] + s[np.arange(2000), 1 + a]  # spans about 60 cycles
+    test = rng.uniform(0.0, 20.0, (300, task.n_state_vars))
+    truth = 10 + 2 * test[:, :1] + test[:, 1:4]
+
+    def rmse(rep):
+        return np.sqrt(np.mean((np.array([rep.q_values(x) for x in test]) - truth) ** 2))
+    batched, per_tuple = (make_representation("nn", task, seed=0) for _ in range(2))
+    per_tuple.offline_batch = 1
+    before = rmse(batched)
+    for rep in (batched, per_tuple):
+        rep.train_toward(s, a, target, passes=4)
+    assert batched.offline_batch > 1
+    assert rmse(batched) < 1.25 * rmse(per_tuple) and rmse(batched) < 0.05 * before

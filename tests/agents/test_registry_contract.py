@@ -51,3 +51,17 @@ def test_contract(name, task, states):
     assert [twin.act(s) for s in states[:20]] == actions  # same seed, same behaviour
     with pytest.raises(ValueError, match="unknown parameter"):
         make_representation(name, task, {"no_such_key": 1})
+
+
+def test_importing_the_keeper_stack_does_not_load_torch():
+    import subprocess
+    import sys
+    code = ("import sys, keeper_agents.representations, keeper_agents.smdp_keeper, "
+            "keeper_agents.trainer; print('torch' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_nn_loads_on_first_use(task):
+    assert REGISTRY["nn"].__module__ == "keeper_agents.representations.nn"
+    assert make_representation("nn", task).name == "nn"

@@ -93,3 +93,31 @@ def test_learning_off_only_acts(task):
     k.decide(s(2), 3)
     k.end_episode(1, 4)
     assert rep.updates == [] and rep.episodes == [4]
+
+
+def test_reset_drops_the_unfinished_trajectory_without_learning(task):
+    rep = Recorder(task)
+    k = SmdpKeeper(rep)
+    k.decide(s(1), 0)
+    k.reset()
+    assert not k.in_episode and k.representation is rep
+    k.decide(s(2), 9)  # starts a new trajectory: nothing learned from s(1)
+    k.end_episode(4, 5)
+    assert rep.updates == [(2, 1, 4, None, None)] and rep.episodes == [5]
+
+
+@pytest.mark.parametrize("name", ["cmac", "rbf", "nn"])
+def test_hook_gets_the_q_values_the_action_was_chosen_from(name, task):
+    rng = np.random.default_rng(3)
+    states = rng.uniform(0, 15, size=(40, task.n_state_vars))
+    params = {"epsilon": 0.3}  # exploring decisions get Q-values too
+    seen = []
+    hooked = SmdpKeeper(make_representation(name, task, params, 5),
+                        on_experience=lambda *t: seen.append(t))
+    plain = SmdpKeeper(make_representation(name, task, params, 5))
+    for i, st in enumerate(states):
+        before = plain.representation.q_values(st)
+        assert hooked.decide(st, i % 7) == plain.decide(st, i % 7)
+        np.testing.assert_array_equal(seen[-1][3], before)
+    np.testing.assert_array_equal(hooked.representation.q_values(states[0]),
+                                  plain.representation.q_values(states[0]))

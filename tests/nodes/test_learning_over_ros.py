@@ -6,7 +6,7 @@ import pytest
 from scipy import stats
 
 from keeper_agents.trainer import TrainConfig, keeper_seeds, train
-from keeper_agents.ros.keeper_node import keeper_seeds as node_keeper_seeds
+from keeper_agents.ros.keeper_node import KeeperConfig, build_actor_parts
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -16,7 +16,8 @@ SEED, HOURS, PARAMS = 1, 1.0, '{"alpha": 0.5}'
 
 
 def test_keeper_seeds_are_the_trainers():
-    assert node_keeper_seeds(SEED, 3) == keeper_seeds(SEED, 3)
+    seeds = [build_actor_parts(KeeperConfig(agent=f"keeper_{k}", seed=SEED))[2] for k in range(3)]
+    assert seeds == keeper_seeds(SEED, 3)
 
 
 def test_keepers_learn_over_ros(procs):
