@@ -38,7 +38,9 @@ setup(
     maintainer_email="keepaway@example.org",
     description="RoboCup Keepaway testbed for representation transfer in reinforcement learning",
     license="Apache-2.0",
-    extras_require={"test": ["pytest"]},
+    # Ray runs experiment trials on a cluster (`experiment ... --ray ADDRESS`); pins in
+    # requirements-ray.txt, which scripts/setup.sh installs unless KEEPAWAY_NO_RAY=1.
+    extras_require={"test": ["pytest"], "ray": ["ray==2.61.0"]},
     entry_points={
         "console_scripts": [f"{name} = {target}" for name, target in EXECUTABLES.items()],
     },

@@ -44,7 +44,10 @@ step_venv() {
 }
 
 step_deps() {
-  "$VENV/bin/python" -m pip install --quiet --require-virtualenv -r "$ROOT/requirements.txt"
+  local extras=()
+  [[ ${KEEPAWAY_NO_RAY:-0} == 1 ]] || extras=(-r "$ROOT/requirements-ray.txt")
+  "$VENV/bin/python" -m pip install --quiet --require-virtualenv -r "$ROOT/requirements.txt" \
+    "${extras[@]}"
 }
 
 step_msgs() {
@@ -82,7 +85,7 @@ step_ros2() {
 }
 
 step venv "$("$PYTHON" --version 2>&1) $PIP_PIN $SETUPTOOLS_PIN"
-step deps "$(inputs_hash requirements.txt)"
+step deps "$(inputs_hash requirements.txt requirements-ray.txt) ray:${KEEPAWAY_NO_RAY:-0}"
 step msgs "$(inputs_hash scripts/cmake/pip_wheel_fixups.cmake msg_defs/CMakeLists.txt \
   msg_defs/package.xml $(cd "$ROOT" && ls msg_defs/msg/*.msg msg_defs/srv/*.srv))"
 # The editable install maps top-level packages found at install time: a new one means reinstall.
