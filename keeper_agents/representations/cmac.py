@@ -11,9 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keeper_agents.representations import tile_coding as tc
-from keeper_agents.representations.tile_widths import resolve_tile_widths
-from keeper_agents.representations.tiled import TiledValueRepresentation
+from keeper_agents.representations.tiled import TileCodedRepresentation
 
 
 @dataclass(frozen=True)
@@ -34,21 +32,11 @@ class CmacParams:
     """exploration rate"""
 
 
-class Cmac(TiledValueRepresentation):
+class Cmac(TileCodedRepresentation):
     """Sarsa(lambda) over 1-D tilings of each state variable, hashed into one table."""
 
     name = "cmac"
     Params = CmacParams
 
-    def __init__(self, task, params=None, seed: int = 0):
-        super().__init__(task, params, seed)
-        self.tile_widths = np.array(resolve_tile_widths(task, self.params.tile_widths))
-        self.groups = np.arange(self.n_inputs, dtype=np.int64).reshape(-1, 1)
-        n = self.groups.shape[0] * self.params.n_tilings
-        self._coef = np.full(n, 1.0 / n)
-        self._step = np.ones(n)
-
-    def compute_features(self, state: np.ndarray):
-        idx, q = tc.active_tiles_q(state, self.tile_widths, self.groups, self.params.n_tilings,
-                                   self.n_actions, self.params.table_size, self.weights)
-        return idx, self._coef, self._step, q
+    def make_groups(self) -> np.ndarray:
+        return np.arange(self.n_inputs).reshape(-1, 1)

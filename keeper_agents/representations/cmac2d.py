@@ -12,9 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keeper_agents.representations import tile_coding as tc
-from keeper_agents.representations.tile_widths import resolve_tile_widths
-from keeper_agents.representations.tiled import TiledValueRepresentation
+from keeper_agents.representations.tiled import TileCodedRepresentation
 
 
 @dataclass(frozen=True)
@@ -37,15 +35,13 @@ class Cmac2dParams:
     """exploration rate"""
 
 
-class Cmac2d(TiledValueRepresentation):
+class Cmac2d(TileCodedRepresentation):
     """Sarsa(lambda) over 2-D tilings of chosen pairs of state variables."""
 
     name = "cmac2d"
     Params = Cmac2dParams
 
-    def __init__(self, task, params=None, seed: int = 0):
-        super().__init__(task, params, seed)
-        self.tile_widths = np.array(resolve_tile_widths(task, self.params.tile_widths))
+    def make_groups(self) -> np.ndarray:
         pairs = self.params.pairs
         if pairs is None:
             pairs = tuple(itertools.combinations(range(self.n_inputs), 2))
@@ -55,12 +51,4 @@ class Cmac2d(TiledValueRepresentation):
         if not pairs or bad:
             raise ValueError(f"pairs must be distinct variable indices in [0, {self.n_inputs}), "
                              f"bad: {bad or 'empty'}")
-        self.groups = np.array(pairs, dtype=np.int64)
-        n = self.groups.shape[0] * self.params.n_tilings
-        self._coef = np.full(n, 1.0 / n)
-        self._step = np.ones(n)
-
-    def compute_features(self, state: np.ndarray):
-        idx, q = tc.active_tiles_q(state, self.tile_widths, self.groups, self.params.n_tilings,
-                                   self.n_actions, self.params.table_size, self.weights)
-        return idx, self._coef, self._step, q
+        return np.array(pairs)

@@ -15,6 +15,7 @@ import numpy as np
 
 from keeper_agents.representations import tile_coding as tc
 from keeper_agents.representations.base import ValueRepresentation
+from keeper_agents.representations.tile_widths import resolve_tile_widths
 
 Features = tuple[np.ndarray, np.ndarray, np.ndarray]  # idx (A, F), coef (F,), step (F,)
 FillHook = Callable[[np.ndarray, int], float]
@@ -201,3 +202,25 @@ class TiledValueRepresentation(ValueRepresentation):
         self._cache.clear()
         self._version += 1
         self._restore_rng(state)
+
+
+class TileCodedRepresentation(TiledValueRepresentation):
+    """Hashed tile coding over groups of state variables: 1-D groups (`cmac`) or pairs
+    (`cmac2d`); Q is the mean of the active tiles' weights."""
+
+    def __init__(self, task, params=None, seed: int = 0):
+        super().__init__(task, params, seed)
+        self.tile_widths = np.array(resolve_tile_widths(task, self.params.tile_widths))
+        self.groups = np.asarray(self.make_groups(), dtype=np.int64)
+        n = self.groups.shape[0] * self.params.n_tilings
+        self._coef = np.full(n, 1.0 / n)
+        self._step = np.ones(n)
+
+    def make_groups(self) -> np.ndarray:
+        """The (n_groups, arity) state-variable indices tiled together."""
+        raise NotImplementedError
+
+    def compute_features(self, state: np.ndarray):
+        idx, q = tc.active_tiles_q(state, self.tile_widths, self.groups, self.params.n_tilings,
+                                   self.n_actions, self.params.table_size, self.weights)
+        return idx, self._coef, self._step, q
