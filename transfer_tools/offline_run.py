@@ -16,9 +16,9 @@ from transfer_tools.methods import get_method
 class TransferSpec:
     """What to transfer into: the method, the target and their parameters."""
 
-    method: str
+    method: str = "value_to_value"
     """transfer method (transfer_tools.methods.METHODS)"""
-    target: str
+    target: str = "rbf"
     """target representation name"""
     target_params: dict = field(default_factory=dict)
     """target parameters"""

@@ -18,41 +18,24 @@ import json
 import signal
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from transfer_tools.offline_run import TransferSpec
 from transfer_tools.ros.replay_node import END_TOPIC, strip_ros_args
 
 
 @dataclass(frozen=True)
-class OfflineConfig:
-    """What the offline keeper is run with (the `transfer` CLI's options, plus the ending)."""
+class OfflineConfig(TransferSpec):
+    """What the offline keeper is run with: the `transfer` CLI's spec, its filters, the ending."""
 
     agents: tuple[str, ...] = ("keeper_0",)
     """agents whose experience topics are subscribed"""
-    method: str = "value_to_value"
-    """transfer method (transfer_tools.methods.METHODS)"""
-    target: str = "rbf"
-    """target representation name"""
-    target_params: dict = field(default_factory=dict)
-    """target parameters"""
-    target_task: str = ""
-    """target task ("" = the experience's task)"""
-    region_size_m: float = 0.0
-    """target region side, m (0 = the experience's)"""
-    params: dict = field(default_factory=dict)
-    """method parameters"""
-    mapping: str = ""
-    """inter-task mapping file or bundled name (task methods)"""
-    source: str = ""
-    """source checkpoint (.npz, complexify) or the source representation's name (checked)"""
     episodes: tuple[int, int] | None = None
     """only tuples of these episodes (inclusive)"""
     last: int | None = None
     """only the last N tuples"""
-    seed: int = 0
-    """seed of the target, as the transfer CLI's --seed"""
     out: str = ""
     """checkpoint to write; "" = checkpoints/<agent>_<method>.npz"""
     idle_timeout_s: float = 0.0
@@ -128,7 +111,7 @@ def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     """Train the target from Experience messages exactly as `transfer` does; (result, path)."""
     from transfer_tools.errors import NoExperienceError
     from transfer_tools.experience import from_messages
-    from transfer_tools.offline_run import TransferSpec, run_transfer
+    from transfer_tools.offline_run import run_transfer
 
     origin = ", ".join(f"/keepaway/{a}/experience" for a in cfg.agents)
     if not messages:
@@ -139,9 +122,7 @@ def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     exp = from_messages(chosen, origin)
     used = sorted(set(exp.representation[exp.decisions].tolist()))
     say(f"received {origin}: {exp.summary()}; acted: {', '.join(used)}")
-    spec = TransferSpec(cfg.method, cfg.target, cfg.target_params, cfg.target_task,
-                        cfg.region_size_m, cfg.params, cfg.mapping, cfg.source, cfg.seed)
-    result = run_transfer(spec, exp, origin, say)
+    result = run_transfer(cfg, exp, origin, say)
     out = cfg.out or str(Path("checkpoints") / f"{cfg.agents[0]}_{cfg.method}.npz")
     Path(out).parent.mkdir(parents=True, exist_ok=True)
     return result, Path(result.target.save(out))

@@ -121,7 +121,8 @@ def test_offline_keeper_fed_by_replay_equals_the_transfer_cli(recorded, procs, c
     assert keeper.poll() is None  # rejected, still running
     replay = procs.start(REPLAY, str(recorded), "--fast", "--topics",
                          "/keepaway/keeper_1/experience", "--wait-subscribers", "1")
-    assert procs.wait(replay, 120)[0] == 0
+    rc, *outputs = procs.wait(replay, 120)
+    assert rc == 0, outputs
     rc, stdout, stderr = procs.wait(keeper, 120)
     assert rc == 0, stderr
     assert "(end marker)" in stdout and "wrote checkpoint" in stdout

@@ -65,9 +65,10 @@ def main(argv: list[str] | None = None) -> int:
             exp = read_experience(args.bag, args.agent, args.episodes, args.last)
             used = sorted(set(exp.representation[exp.decisions].tolist()))
             print(f"read {args.bag}: {exp.summary()}; acted: {', '.join(used)}")
-        spec = TransferSpec(args.method, args.target, args.target_params, args.target_task or "",
-                            args.region_size or 0.0, args.params, args.mapping or "",
-                            args.source or "", args.seed)
+        spec = TransferSpec(method=args.method, target=args.target,
+                            target_params=args.target_params, target_task=args.target_task or "",
+                            region_size_m=args.region_size or 0.0, params=args.params,
+                            mapping=args.mapping or "", source=args.source or "", seed=args.seed)
         label = f"{args.method} -> {args.target}"
         result = run_transfer(spec, exp, args.bag or "", print, _progress(not args.quiet, label))
         path = result.target.save(args.out)
