@@ -6,22 +6,22 @@ import textwrap
 
 import pytest
 
-import conftest
+import ros_domain
 
 
 def test_this_run_owns_its_domain():
     assert os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
-    assert int(os.environ["ROS_DOMAIN_ID"]) in conftest.DOMAINS
+    assert int(os.environ["ROS_DOMAIN_ID"]) in ros_domain.DOMAINS
 
 
-@pytest.mark.skipif(not hasattr(conftest, "_LOCK"), reason="ROS_DOMAIN_ID was set from outside")
+@pytest.mark.skipif(ros_domain.claimed is None, reason="ROS_DOMAIN_ID was set from outside")
 def test_another_process_asking_for_our_domain_gets_another():
     script = textwrap.dedent(f"""
         import sys
-        sys.path.insert(0, {os.path.dirname(conftest.__file__)!r})
-        import conftest
-        print(conftest.claim_domain(first={conftest._DOMAIN})[0])
+        sys.path.insert(0, {os.path.dirname(ros_domain.__file__)!r})
+        import ros_domain
+        print(ros_domain.claim_domain(first={ros_domain.claimed})[0])
     """)
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                          timeout=60, check=True).stdout
-    assert int(out) in conftest.DOMAINS and int(out) != conftest._DOMAIN
+    assert int(out) in ros_domain.DOMAINS and int(out) != ros_domain.claimed
