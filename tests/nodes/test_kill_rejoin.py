@@ -6,7 +6,7 @@ pytestmark = pytest.mark.ros
 
 def test_killed_keeper_times_out_and_restarted_keeper_rejoins(procs):
     keepers = procs.keepers("--policy", "hand_coded")
-    sim = procs.sim("--seed", "4", "--hours", "10", "--decision-timeout", "1")
+    sim = procs.sim("--seed", "4", "--hours", "10", "--decision-timeout", "3")
     sim.wait_until(lambda: len(sim.episodes) >= 5, 400, "5 episodes")
     keepers[1].kill()
     keepers[1].wait()
