@@ -18,6 +18,7 @@ EXECUTABLES = {
     "recover": "transfer_tools.cli.recover:main",
     "replay": "transfer_tools.ros.replay_node:main",
     "offline_keeper": "keeper_agents.ros.offline_keeper:main",
+    "experiment": "transfer_tools.experiments.cli:main",
 }
 
 setup(
@@ -27,6 +28,7 @@ setup(
     package_data={
         "transfer_tools": ["mappings/*.json"],
         "keepaway_sim.ros": ["fastdds_profile.xml"],
+        "transfer_tools.experiments": ["scenarios/*.yaml"],
     },
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),

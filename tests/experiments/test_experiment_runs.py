@@ -1,0 +1,216 @@
+"""End to end: every scenario's --quick variant, resuming an interrupted run, the Ray path, and
+a transfer arm that starts above its untrained target."""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from transfer_tools.experiments import cli
+from transfer_tools.experiments.config import load, scenario_names, to_dict
+from transfer_tools.experiments.files import trial_paths
+from transfer_tools.experiments.runner import run
+
+RESUME = "ort_task_transfer"
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def quick_runs(tmp_path_factory):
+    """Every shipped scenario's quick variant, run once through the CLI (in-process trials)."""
+    root = tmp_path_factory.mktemp("quick")
+    codes = {name: cli.main([name, "--quick", "--workers", "1", "--quiet",
+                             "--out", str(root / name)]) for name in scenario_names()}
+    return root, codes
+
+
+def trial_files(out: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.glob("trials/*/*.csv"))}
+
+
+def strict_json(constant: str):
+    raise AssertionError(f"{constant} is not JSON")
+
+
+def strip_wall(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if "wall" not in k}
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_quick_run_writes_well_formed_results(quick_runs, name):
+    root, codes = quick_runs
+    assert codes[name] == 0
+    out = root / name
+    sc = load(name, quick=True)
+    saved = yaml.safe_load((out / "config.yaml").read_text())
+    assert saved["quick"] is True
+    assert saved["arms"] == json.loads(json.dumps(to_dict(sc)["arms"]))
+    for arm in sc.arms:
+        for i in range(sc.trials):
+            csv_path, json_path = trial_paths(out, arm.name, i)
+            meta = json.loads(json_path.read_text(), parse_constant=strict_json)
+            with csv_path.open() as f:
+                rows = list(csv.DictReader(f))
+            phases = [r["phase"] for r in rows]
+            expected = [p for p, on in (("source", arm.source and arm.source.hours > 0),
+                                        ("collect", arm.collect), ("target", True)) if on]
+            assert list(dict.fromkeys(phases)) == expected
+            total = np.array([float(r["total_hours"]) for r in rows])
+            assert np.all(np.diff(total) > 0)  # episodes in time order across phases
+            target = [r for r in rows if r["phase"] == "target"]
+            hours = float(target[-1]["phase_hours"])
+            assert arm.target.hours - 0.02 < hours <= arm.target.hours  # last finished episode
+            assert float(target[0]["total_hours"]) == pytest.approx(
+                meta["offset_hours"] + float(target[0]["phase_hours"]))
+            assert all(float(r["hold_time_s"]) > 0 for r in rows)
+            if arm.collect is not None:
+                assert meta["info"]["tuples"] == arm.collect.tuples
+    summary = json.loads((out / "summary.json").read_text(), parse_constant=strict_json)
+    assert summary["quick"] is True and summary["trials"] == sc.trials
+    assert len(summary["comparisons"]) == len(sc.comparisons)
+    assert [c["verdict"] for c in summary["claims"]] == ["not assessed (quick run)"] * len(
+        sc.claims)
+    with (out / "curves.csv").open() as f:
+        curves = list(csv.DictReader(f))
+    assert {r["arm"] for r in curves} == {a.name for a in sc.arms}
+    for r in curves:
+        if r["mean_s"] and int(r["n"]) >= 2:
+            assert float(r["ci_low_s"]) <= float(r["mean_s"]) <= float(r["ci_high_s"])
+    with (out / "tests.csv").open() as f:
+        tests = list(csv.DictReader(f))
+    assert all(0.0 <= float(r["p"]) <= 1.0 for r in tests if r["p"])
+    png = (out / f"{name}.png").read_bytes()
+    assert png.startswith(PNG_MAGIC) and len(png) > 10_000
+
+
+def test_interrupted_run_resumes_to_the_uninterrupted_result(quick_runs, tmp_path):
+    root, _ = quick_runs
+    sc = load(RESUME, quick=True)
+    out = tmp_path / "resumed"
+    first = run(sc, out, quick=True, limit=1, progress=False)
+    assert (first.ran, first.remaining, first.summary) == (1, 3, None)
+    done = trial_files(out)
+    stamp = {k: (out / k).stat().st_mtime_ns for k in done}
+
+    def crash_after_first(result):  # a kill after one more trial has been written
+        raise KeyboardInterrupt
+    with pytest.raises(KeyboardInterrupt):
+        run(sc, out, quick=True, progress=False, on_result=crash_after_first)
+    assert len(trial_files(out)) == 2 and not list(out.glob("trials/*/.*.tmp"))
+    last = run(sc, out, quick=True, progress=False)
+    assert (last.ran, last.skipped, last.remaining) == (2, 2, 0)
+    assert all((out / k).stat().st_mtime_ns == stamp[k] for k in done)  # not redone
+    assert trial_files(out) == trial_files(root / RESUME)
+    ours = json.loads((out / "summary.json").read_text())
+    theirs = json.loads((root / RESUME / "summary.json").read_text())
+    assert strip_wall(ours) == strip_wall(theirs)
+    assert (out / "curves.csv").read_bytes() == (root / RESUME / "curves.csv").read_bytes()
+
+
+def test_out_dir_of_another_config_is_refused(quick_runs, capsys):
+    root, _ = quick_runs
+    assert cli.main([RESUME, "--quick", "--trials", "3", "--out", str(root / RESUME)]) == 2
+    assert "holds results of a different config" in capsys.readouterr().err
+
+
+def test_process_pool_gives_the_same_curves(quick_runs, tmp_path):
+    root, _ = quick_runs
+    sc = load(RESUME, quick=True)
+    run(sc, tmp_path / "pool", quick=True, workers=2, progress=False)
+    assert trial_files(tmp_path / "pool") == trial_files(root / RESUME)
+
+
+@pytest.mark.slow
+def test_ray_local_gives_the_same_curves(quick_runs, tmp_path):
+    pytest.importorskip("ray")
+    root, _ = quick_runs
+    sc = load(RESUME, quick=True)
+    out = run(sc, tmp_path / "ray", quick=True, workers=2, ray_address="local", progress=False)
+    assert out.remaining == 0
+    assert trial_files(tmp_path / "ray") == trial_files(root / RESUME)
+
+
+def test_missing_ray_is_one_clear_error(monkeypatch, tmp_path, capsys):
+    import builtins
+    real = builtins.__import__
+
+    def no_ray(name, *args, **kwargs):
+        if name == "ray":
+            raise ImportError("no ray")
+        return real(name, *args, **kwargs)
+    monkeypatch.setattr(builtins, "__import__", no_ray)
+    assert cli.main([RESUME, "--quick", "--ray", "local", "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == (
+        "experiment: error: --ray needs the optional Ray extra: "
+        "pip install -r requirements-ray.txt")
+
+
+USER_SCENARIO = """
+# A user's scenario in the shipped format: Algorithm 2c from the hand-coded benchmark keepers.
+name: hand_coded_to_rbf
+trials: 4
+block_hours: 0.05
+arms:
+  - name: hand_coded_to_rbf
+    source: {representation: hand_coded, hours: 0}   # a fixed policy: nothing to train
+    collect: {tuples: 3000}
+    method: policy_to_value
+    method_params: {passes: 6, factor: 0.5, holdout: 0.0}
+    target: {representation: rbf, hours: 0.05}
+  - name: rbf
+    target: {representation: rbf, hours: 0.05}
+comparisons:
+  - {transfer: hand_coded_to_rbf, baseline: rbf}
+claims:
+  - {text: "starts higher", metric: starts_higher}
+"""
+
+
+def test_transfer_from_a_good_source_starts_above_the_untrained_target(tmp_path):
+    """Robust on a small run only with a strong source: hand-coded keepers hold about twice as
+    long as untrained rbf keepers, and 2c passes that on (tiny learned sources do not)."""
+    path = tmp_path / "hand_coded_to_rbf.yaml"
+    path.write_text(USER_SCENARIO)
+    assert cli.main([str(path), "--workers", "1", "-q", "--out", str(tmp_path / "o")]) == 0
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    first = summary["comparisons"][0]["target"]
+    assert first["transfer_first_s"] > first["baseline_first_s"] + 1.5
+    assert first["first_block_p"] < 0.05
+    assert summary["claims"][0]["verdict"] == "agree"
+
+
+def test_partial_summary_uses_the_trials_finished_for_every_arm(quick_runs, tmp_path):
+    root, _ = quick_runs
+    sc = load(RESUME, quick=True)
+    import dataclasses
+    sc3 = dataclasses.replace(sc, trials=3)
+    out = tmp_path / "partial"
+    first = run(sc3, out, quick=True, limit=5, progress=False, partial=True)
+    assert first.remaining == 1 and first.summary["partial"] is True
+    assert first.summary["trials"] == 2 and first.summary["trials_planned"] == 3
+    # trials 0 and 1 are the same jobs as the 2-trial run's
+    assert json.loads((out / "summary.json").read_text())["comparisons"] == json.loads(
+        (root / RESUME / "summary.json").read_text())["comparisons"]
+
+
+def test_report_collects_runs_and_keeps_hand_written_text(quick_runs, tmp_path):
+    from transfer_tools.experiments import report
+    root, _ = quick_runs
+    doc = tmp_path / "docs" / "results.md"
+    doc.parent.mkdir()
+    doc.write_text(f"# Results\n\nhand-written intro\n\n{report.BEGIN}\nold\n{report.END}\n\n"
+                   "## Notes\n\nhand-written notes\n")
+    runs = [str(root / n) for n in scenario_names()]
+    assert report.main(runs + ["--out", str(doc), "--img", str(tmp_path / "docs/img")]) == 0
+    text = doc.read_text()
+    assert "hand-written intro" in text and "hand-written notes" in text and "\nold\n" not in text
+    for name in scenario_names():
+        assert f"### {name} (quick smoke run: NOT a reproduction)" in text
+        assert f"](img/{name}_quick.png)" in text
+        assert (tmp_path / "docs/img" / f"{name}_quick.png").read_bytes().startswith(PNG_MAGIC)
+    assert text.count("not assessed (quick run)") == sum(
+        len(load(n).claims) for n in scenario_names())
+    assert report.main([str(tmp_path), "--out", str(doc)]) == 2  # not a finished run

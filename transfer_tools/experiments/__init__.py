@@ -1,0 +1,1 @@
+"""Experiments: scenario configs, trial runner, statistics and reports (issue 7)."""
