@@ -59,10 +59,11 @@ class Processes:
 
 def record_lockstep_run(procs: Processes, bag: Path, seed: int, episodes: int) -> None:
     """Three learning cmac keepers, the simulator (lockstep, markers every cycle) and a recorder
-    (16 KiB chunks, so a cut copy of the bag has finished chunks to recover)."""
+    (16 KiB chunks, so a cut copy of the bag has finished chunks to recover). Keepers and the
+    simulator start only once the recorder reads their topics (as bringup --record does)."""
     recorder = procs.start(RECORDER, "--output", str(bag), "--chunk-size", "16384")
     keepers = [procs.start(KEEPER, "--agent", f"keeper_{k}", "--seed", str(seed),
-                           "--no-save-on-exit") for k in range(3)]
+                           "--no-save-on-exit", "--min-subscribers", "2") for k in range(3)]
     sim = procs.start(SIM, "--seed", str(seed), "--episodes", str(episodes), "--field-every",
                       "1", "--min-subscribers", "2", "--wait-keepers", "120")
     rc, out, err = procs.wait(sim, 300)
