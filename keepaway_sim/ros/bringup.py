@@ -83,14 +83,12 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
     return sim, keepers, recorder
 
 
-class Progress:
-    """Collects the simulator's JSON lines (a reader thread) and prints live progress."""
+class SimEvents:
+    """Collects the simulator's --json lines (episode events, the end summary) on a thread."""
 
-    def __init__(self, stream, every_s: float):
+    def __init__(self, stream):
         self.episodes: list[dict] = []
         self.end: dict | None = None
-        self.every_s = every_s
-        self._last = (time.monotonic(), 0)
         self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
         self._thread.start()
 
@@ -107,6 +105,15 @@ class Progress:
 
     def join(self, timeout_s: float) -> None:
         self._thread.join(timeout_s)
+
+
+class Progress(SimEvents):
+    """The simulator's events, with live progress printed from them."""
+
+    def __init__(self, stream, every_s: float):
+        self.every_s = every_s
+        self._last = (time.monotonic(), 0)
+        super().__init__(stream)
 
     def maybe_print(self) -> None:
         now = time.monotonic()

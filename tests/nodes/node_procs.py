@@ -4,39 +4,25 @@ Children inherit this session's ROS_DOMAIN_ID and localhost discovery (tests/con
 """
 from __future__ import annotations
 
-import json
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
+
+from keepaway_sim.ros.bringup import SimEvents
 
 SIM = "keepaway_sim.ros.simulator_node"
 KEEPER = "keeper_agents.ros.keeper_node"
 RECORDER = "transfer_tools.ros.recorder_node"
 
 
-class Sim:
-    """A running simulator with --json: its JSON lines are collected by a reader thread."""
+class Sim(SimEvents):
+    """A running simulator with --json: its JSON lines are collected by bringup's reader."""
 
     def __init__(self, proc: subprocess.Popen):
         self.proc = proc
-        self.episodes: list[dict] = []
-        self.end: dict | None = None
-        self._thread = threading.Thread(target=self._read, daemon=True)
-        self._thread.start()
-
-    def _read(self) -> None:
-        for line in self.proc.stdout:
-            try:
-                event = json.loads(line)
-            except ValueError:
-                continue
-            if event.get("event") == "episode":
-                self.episodes.append(event)
-            elif event.get("event") == "end":
-                self.end = event
+        super().__init__(proc.stdout)
 
     def wait_until(self, condition, timeout_s: float, what: str) -> None:
         deadline = time.monotonic() + timeout_s
@@ -48,7 +34,7 @@ class Sim:
     def result(self, timeout_s: float) -> dict:
         """Wait for the run to end by itself; its summary."""
         rc = self.proc.wait(timeout_s)
-        self._thread.join(10)
+        self.join(10)
         assert rc == 0 and self.end is not None, f"simulator exited with {rc}"
         return self.end
 
@@ -100,6 +86,17 @@ class Processes:
                 proc.wait()
             if proc.stdout is not None:
                 proc.stdout.close()
+
+
+def call(client, request, timeout_s: float = 60.0):
+    """Call a service from the test's node (its executor spins elsewhere) and wait for the answer."""
+    assert client.wait_for_service(timeout_sec=60)
+    future = client.call_async(request)
+    deadline = time.monotonic() + timeout_s
+    while not future.done():
+        assert time.monotonic() < deadline, "no response"
+        time.sleep(0.02)
+    return future.result()
 
 
 def reference_durations(seed: int, episodes: int, policy: str = "hand_coded") -> list[int]:

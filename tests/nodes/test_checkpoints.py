@@ -1,7 +1,6 @@
 """SaveCheckpoint on request and on shutdown; a keeper starts from a checkpoint; failures are
 answered with a reason while the keeper goes on."""
 import signal
-import time
 
 import pytest
 from keepaway_msgs.srv import SaveCheckpoint, SwapRepresentation
@@ -9,17 +8,9 @@ from keepaway_msgs.srv import SaveCheckpoint, SwapRepresentation
 from keepaway_sim import TaskConfig
 from keeper_agents.representations import load_representation
 
+from node_procs import call
+
 pytestmark = pytest.mark.ros
-
-
-def call(client, request, timeout_s=60.0):
-    assert client.wait_for_service(timeout_sec=60)
-    future = client.call_async(request)
-    deadline = time.monotonic() + timeout_s
-    while not future.done():
-        assert time.monotonic() < deadline, "no response"
-        time.sleep(0.02)
-    return future.result()
 
 
 def test_save_on_request_and_shutdown_then_start_from_it(procs, ros_node, tmp_path):

@@ -10,16 +10,9 @@ from rcl_interfaces.srv import SetParameters
 
 from keepaway_sim.ros.topics import READER_QOS
 
+from node_procs import call
+
 pytestmark = pytest.mark.ros
-
-
-def call(client, request, timeout_s=60.0):
-    future = client.call_async(request)
-    deadline = time.monotonic() + timeout_s
-    while not future.done():
-        assert time.monotonic() < deadline, "no response"
-        time.sleep(0.02)
-    return future.result()
 
 
 def wait_for(condition, timeout_s, what):
