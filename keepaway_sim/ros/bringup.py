@@ -9,7 +9,11 @@ file if it has one) and rejoins the running game.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
+import math
+import re
 import signal
 import sys
 import threading
@@ -37,14 +41,31 @@ def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
                    help="record to BAG (default <out>/run.mcap)")
     p.add_argument("--out", default="", help="run directory (default runs/<UTC time>)")
     p.add_argument("--restarts", type=int, default=3, help="restarts per crashed keeper")
+    p.add_argument("--checkpoint-every", type=int, default=50, metavar="N",
+                   help="keepers write their checkpoint every N episodes; a restarted keeper "
+                        "resumes from the last one (0: at exit only; default %(default)s)")
+    p.add_argument("--silent-timeout", type=float, default=60.0, metavar="S",
+                   help="lockstep: default a live keeper's decision after S s (0: never)")
     p.add_argument("--progress-every", type=float, default=2.0, help="seconds between lines")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON line")
     return p
 
 
 def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namespace:
+    """Parse and check every option before anything starts: bringup's own numbers, then each
+    child's command line with that child's own parser (representation, parameters, policy,
+    task, timeouts...), so a bad option is one line at once, not futile restarts."""
     p = build_parser(prog)
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
+    for name, low, strict in (("region_size", 0, True), ("hours", 0, False),
+                              ("decision_timeout", 0, True), ("progress_every", 0, True)):
+        value = getattr(args, name)
+        if not math.isfinite(value) or value < low or (strict and value == low):
+            p.error(f"--{name.replace('_', '-')} must be a finite number "
+                    f"{'>' if strict else '>='} {low}, got {value}")
+    for name in ("episodes", "restarts", "seed"):
+        if getattr(args, name) < 0:
+            p.error(f"--{name} must be >= 0, got {getattr(args, name)}")
     try:
         args.task_config = TaskConfig.from_name(args.task, args.region_size)
     except ValueError as e:
@@ -54,7 +75,38 @@ def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namesp
     args.out = Path(args.out or time.strftime("runs/%Y%m%d_%H%M%S", time.gmtime()))
     if args.record == "":
         args.record = str(args.out / "run.mcap")
+    error = check_children(args)
+    if error:
+        p.error(error)
     return args
+
+
+def child_parsers() -> dict[str, object]:
+    """module -> its parse_args (imported here: bringup's --help stays fast)."""
+    from keeper_agents.ros import keeper_node
+    from keepaway_sim.ros import simulator_node
+    from transfer_tools.ros import recorder_node
+    return {"keepaway_sim.ros.simulator_node": simulator_node.parse_args,
+            "keeper_agents.ros.keeper_node": keeper_node.parse_args,
+            "transfer_tools.ros.recorder_node": recorder_node.parse_args}
+
+
+def check_children(args) -> str | None:
+    """The first child whose command line its own parser refuses: "name: reason", else None."""
+    sim, keepers, recorder = make_children(args)
+    parsers = child_parsers()
+    # the keepers differ only in their agent: checking one checks the representation for all
+    for child in (sim, keepers[0], *([recorder] if recorder else [])):
+        err = io.StringIO()
+        try:
+            with contextlib.redirect_stderr(err):
+                parsers[child.module](child.args)
+        except SystemExit as e:
+            if e.code:
+                lines = err.getvalue().strip().splitlines() or [f"exit {e.code}"]
+                reason = re.sub(r"^\S+: error: ", "", lines[-1])
+                return f"{child.name}: {reason}"
+    return None
 
 
 def make_children(args) -> tuple[Child, list[Child], Child | None]:
@@ -65,6 +117,7 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
         *common, "--seed", str(args.seed), "--mode", args.mode, "--episodes", str(args.episodes),
         "--hours", str(args.hours), "--noise" if args.noise else "--no-noise",
         "--decision-timeout", str(args.decision_timeout), "--json",
+        "--silent-timeout", str(args.silent_timeout),
         "--min-subscribers", "2" if args.record else "1"], logs / "simulator.log",
         pipe_stdout=True)
     keepers = []
@@ -72,7 +125,8 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
         agent = f"keeper_{k}"
         kargs = [*common, "--agent", agent, "--seed", str(args.seed), "--min-subscribers",
                  "2" if args.record else "1",
-                 "--checkpoint-out", str(out / "checkpoints" / f"{agent}.npz")]
+                 "--checkpoint-out", str(out / "checkpoints" / f"{agent}.npz"),
+                 "--checkpoint-every", str(args.checkpoint_every)]
         kargs += ["--policy", args.policy] if args.policy else \
             ["--representation", args.representation, "--params", args.params]
         keepers.append(Child(agent, "keeper_agents.ros.keeper_node", kargs, logs / f"{agent}.log"))
@@ -151,11 +205,12 @@ def run(args) -> dict:
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
     died: list[str] = []
+    logs = ChildLogs()
     if recorder:
-        recorder.start()
+        logs.start(recorder)
     for child in keepers:
-        child.start()
-    sim.start()
+        logs.start(child)
+    logs.start(sim)
     print(f"bringup: {args.task} {args.mode}, simulator pid {sim.pid}, keepers "
           + ", ".join(f"{c.name} pid {c.pid}" for c in keepers)
           + (f", recorder pid {recorder.pid} -> {args.record}" if recorder else ""), flush=True)
@@ -169,12 +224,18 @@ def run(args) -> dict:
                     died.append(f"{child.name} (pid {child.pid}) exited with "
                                 f"{child.proc.returncode}")
                     print(f"bringup: {died[-1]}", flush=True)
-                    restart(child, args)
+                    report_fatal(child, logs)
+                    restart(child, args, logs)
             if recorder and not recorder.running() and not recorder.given_up:
                 died.append(f"recorder (pid {recorder.pid}) exited with "
                             f"{recorder.proc.returncode}")
                 print(f"bringup: {died[-1]}; recording stopped", flush=True)
+                report_fatal(recorder, logs)
                 recorder.given_up = True
+            if all(c.given_up for c in keepers):
+                died.append("every keeper was given up")
+                print("bringup: no keeper left to play; stopping", flush=True)
+                break
     finally:
         sim_rc = sim.stop(15.0)
         progress.join(5.0)
@@ -182,21 +243,74 @@ def run(args) -> dict:
         rec_rc = recorder.stop(20.0) if recorder else None
     if sim_rc not in (0, None) and not stop:
         died.append(f"simulator (pid {sim.pid}) exited with {sim_rc}")
+        report_fatal(sim, logs)
     return summarize(args, progress, died, keeper_rcs, rec_rc, keepers, bool(stop))
 
 
-def restart(child: Child, args) -> None:
-    """Restart a crashed keeper (from its checkpoint file if one exists) while restarts last."""
+class ChildLogs:
+    """Where each start of a child begins in its (appended) log, and its last fatal lines."""
+
+    FATAL = re.compile(r"\[(ERROR|FATAL)\]|\berror\b|^\w*(Error|Exception)\b|^Fatal",
+                       re.IGNORECASE)
+
+    def __init__(self):
+        self.offsets: dict[str, int] = {}
+        self.fatal: dict[str, list[str | None]] = {}  # name -> fatal line of each failure
+
+    def start(self, child: Child) -> None:
+        self.offsets[child.name] = child.log.stat().st_size if child.log.is_file() else 0
+        child.start()
+
+    def this_run(self, child: Child) -> str:
+        """The log text written since the child's latest start."""
+        try:
+            with open(child.log, "rb") as f:
+                f.seek(self.offsets.get(child.name, 0))
+                return f.read().decode(errors="replace")
+        except OSError:
+            return ""
+
+    def fatal_line(self, child: Child) -> str | None:
+        """The last error line the child logged since its latest start (None: none)."""
+        lines = [ln.strip() for ln in self.this_run(child).splitlines() if ln.strip()]
+        for line in reversed(lines):
+            if self.FATAL.search(line):
+                return line
+        return None
+
+
+def report_fatal(child: Child, logs: ChildLogs) -> None:
+    """Show a dead child's last error line on bringup's console (and remember it)."""
+    line = logs.fatal_line(child)
+    logs.fatal.setdefault(child.name, []).append(line)
+    if line:
+        print(f"bringup: {child.name}: {line} (log: {child.log})", flush=True)
+
+
+def failed_at_start_up(child: Child, logs: ChildLogs) -> bool:
+    """It died before it joined the game (the keeper logs 'acting with' once it has)."""
+    return "acting with" not in logs.this_run(child)
+
+
+def restart(child: Child, args, logs: ChildLogs) -> None:
+    """Restart a crashed keeper (from its checkpoint file if one exists) while restarts last;
+    one that failed at start-up the same way as the last time is not restarted again."""
     if child.restarts >= args.restarts:
         child.given_up = True
         print(f"bringup: {child.name} not restarted (--restarts {args.restarts} used up)",
+              flush=True)
+        return
+    fatal = logs.fatal.get(child.name, [])
+    if failed_at_start_up(child, logs) and len(fatal) >= 2 and fatal[-1] == fatal[-2]:
+        child.given_up = True
+        print(f"bringup: {child.name} not restarted: it failed at start-up the same way twice",
               flush=True)
         return
     ckpt = Path(child.args[child.args.index("--checkpoint-out") + 1])
     if ckpt.is_file() and "--checkpoint" not in child.args:
         child.args += ["--checkpoint", str(ckpt)]
     child.restarts += 1
-    child.start()
+    logs.start(child)
     print(f"bringup: restarted {child.name} (pid {child.pid}, restart {child.restarts})",
           flush=True)
 

@@ -1,13 +1,16 @@
 """The simulator node's cycle loop: publish states, collect due decisions, step, report.
 
-lockstep: wait on the wait set until every due decision of this cycle arrived or the timeout
-passed (a keeper that missed its previous decision gets the short absent timeout). realtime: one
-cycle per cycle_ms of wall time; whatever did not arrive by the next tick is defaulted.
+lockstep: wait on the wait set until every due decision of this cycle arrived. A keeper that
+is alive (DDS liveliness of its decision writer) is waited for up to the silent timeout, however
+slow; one that is not (killed, gone) is defaulted after the decision timeout (the short absent
+timeout if it missed its previous decision too). realtime: one cycle per cycle_ms of wall time;
+whatever did not arrive by the next tick is defaulted.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import time
 
 import numpy as np
@@ -23,7 +26,7 @@ class SimLoop:
 
     def __init__(self, sim):
         self.sim = sim
-        self.wait = WaitLoop(sim.node, sim.decision_subs)
+        self.wait = WaitLoop(sim.node, sim.decision_subs, events=sim.liveliness_events)
         self.stop = False
         n = sim.task.n_keepers
         self.absent = [False] * n
@@ -128,13 +131,39 @@ class SimLoop:
         self.publish_states(0)
 
     def lockstep_cycle(self) -> None:
-        cfg, sim = self.sim.cfg, self.sim
         self.begin_cycle()
-        if sim.due:
-            absent = all(self.absent[k] for k in sim.due)
-            timeout = cfg.absent_timeout_s if absent else cfg.decision_timeout_s
-            self.collect(time.perf_counter() + timeout)
+        if self.sim.due:
+            self.collect_lockstep()
         self.step()
+
+    def collect_lockstep(self) -> None:
+        """Dispatch decisions until none is due, or every keeper still due is dead past the
+        decision (absent) timeout, or silent past the silent timeout although alive."""
+        cfg, sim = self.sim.cfg, self.sim
+        absent = all(self.absent[k] for k in sim.due)
+        dead_s = cfg.absent_timeout_s if absent else cfg.decision_timeout_s
+        silent_s = cfg.silent_timeout_s or math.inf
+        t0 = now = time.perf_counter()
+        said = False
+        while sim.due and not self.stop:
+            waited = now - t0
+            live = [k for k in sim.due if sim.is_alive(k)]
+            if waited >= (silent_s if live else dead_s):
+                if live:
+                    sim.node.get_logger().warning(
+                        f"{', '.join(sim.agents[k] for k in live)} alive but silent for "
+                        f"{waited:.1f} s (--silent-timeout); HoldBall")
+                break
+            if live and not said and waited >= cfg.decision_timeout_s:
+                said = True
+                sim.node.get_logger().info(
+                    f"waiting for {', '.join(sim.agents[k] for k in live)}: alive, decision "
+                    f"{waited:.1f} s late", throttle_duration_sec=5.0)
+            limit = silent_s if live else dead_s
+            # wake at least every 0.5 s: liveliness is re-checked even without an event
+            self.wait.spin_once(min(limit - waited, 0.5))
+            now = time.perf_counter()
+        self.t_wait += now - t0
 
     def finished(self) -> bool:
         cfg, g = self.sim.cfg, self.sim.game
@@ -142,13 +171,21 @@ class SimLoop:
                 or (self.max_cycles and g.total_cycles >= self.max_cycles))
 
     def wait_for_keepers(self) -> None:
-        """Wait (bounded) until every keeper is connected, then a short grace for discovery."""
+        """Wait until every keeper and reader (the recorder) has matched every topic, so the
+        run loses nothing: logged while waiting; NotConnected after wait_keepers_s (0: never)."""
         sim = self.sim
-        deadline = time.monotonic() + sim.cfg.wait_keepers_s
-        while not sim.keepers_connected() and time.monotonic() < deadline and not self.stop:
+        limit = sim.cfg.wait_keepers_s
+        t0 = time.monotonic()
+        next_say = t0 + 2.0
+        while not sim.keepers_connected() and not self.stop:
+            now = time.monotonic()
+            if limit and now - t0 >= limit:
+                raise NotConnected(f"not started: after {limit:g} s (--wait-keepers) still "
+                                   f"missing {'; '.join(sim.missing())}")
+            if now >= next_say:
+                sim.node.get_logger().info(f"waiting for {'; '.join(sim.missing())}")
+                next_say = now + 10.0
             self.wait.spin_once(0.05)
-        if not sim.keepers_connected():
-            sim.node.get_logger().warning("starting without every keeper connected")
         end = time.monotonic() + 0.3
         while time.monotonic() < end and not self.stop:
             self.wait.spin_once(0.05)
@@ -231,6 +268,10 @@ def warm_up(task, noise: bool) -> None:
 
 
 CYCLES_PER_HOUR = 36_000
+
+
+class NotConnected(RuntimeError):
+    """The run cannot start: a keeper or a reader of its topics never matched."""
 
 
 def rclpy_duration(seconds: float):

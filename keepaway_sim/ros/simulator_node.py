@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import array
 import json
+import math
 import signal
 import sys
 from dataclasses import asdict, dataclass
@@ -40,15 +41,20 @@ class SimConfig:
     noise: bool = True
     """simulator noise"""
     decision_timeout_s: float = 1.0
-    """lockstep: longest wait for a due decision (then HoldBall, counted)"""
+    """lockstep: longest wait for a due decision of a keeper that is not alive (its decision
+    writer's DDS liveliness lost: killed, or gone); then HoldBall, counted"""
+    silent_timeout_s: float = 60.0
+    """lockstep: longest wait for a due decision of a keeper that is alive (e.g. starved of
+    CPU) but silent; then HoldBall, counted (0: wait as long as it is alive)"""
     absent_timeout_s: float = 0.05
     """lockstep: wait for a keeper that missed its previous decision (rejoin detection)"""
     cycle_ms: float = 100.0
     """realtime: wall time per cycle"""
     field_every: int = 10
     """publish the field markers every so many cycles (0: never)"""
-    wait_keepers_s: float = 30.0
-    """at start, wait up to this long for every keeper to be connected"""
+    wait_keepers_s: float = 120.0
+    """at start, wait up to this long for every keeper and reader to be matched, then exit 1
+    without starting (0: wait forever)"""
     min_subscribers: int = 1
     """readers each state topic must have before the run starts (keeper + recorder: 2); the
     other topics need one fewer"""
@@ -70,6 +76,9 @@ def parse_args(argv: list[str] | None) -> SimConfig:
     p.add_argument("--noise", action=argparse.BooleanOptionalAction, default=d.noise)
     p.add_argument("--decision-timeout", type=float, default=d.decision_timeout_s,
                    dest="decision_timeout_s", help="lockstep wait per decision, s")
+    p.add_argument("--silent-timeout", type=float, default=d.silent_timeout_s,
+                   dest="silent_timeout_s",
+                   help="lockstep wait for a live keeper's decision, s (0: while alive)")
     p.add_argument("--absent-timeout", type=float, default=d.absent_timeout_s,
                    dest="absent_timeout_s", help="lockstep wait for a keeper that missed one, s")
     p.add_argument("--cycle-ms", type=float, default=d.cycle_ms, help="realtime cycle, ms")
@@ -88,9 +97,13 @@ def parse_args(argv: list[str] | None) -> SimConfig:
     except ValueError as e:
         p.error(str(e))
     for name in ("episodes", "hours", "decision_timeout_s", "absent_timeout_s", "field_every",
-                 "wait_keepers_s", "min_subscribers"):
+                 "wait_keepers_s", "min_subscribers", "silent_timeout_s"):
         if getattr(cfg, name) < 0:
             p.error(f"{name} must be >= 0, got {getattr(cfg, name)}")
+    for name in ("hours", "decision_timeout_s", "absent_timeout_s", "wait_keepers_s",
+                 "silent_timeout_s", "cycle_ms"):
+        if not math.isfinite(getattr(cfg, name)):
+            p.error(f"{name} must be finite, got {getattr(cfg, name)}")
     if cfg.cycle_ms <= 0:
         p.error(f"cycle-ms must be > 0, got {cfg.cycle_ms}")
     return cfg
@@ -101,6 +114,7 @@ class SimulatorNode:
 
     def __init__(self, cfg: SimConfig):
         from keepaway_msgs.msg import AgentState, Decision, EpisodeSummary
+        from rclpy.event_handler import SubscriptionEventCallbacks
         from rclpy.node import Node
         from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import MarkerArray
@@ -118,10 +132,16 @@ class SimulatorNode:
         self.agents = [T.agent_name(k) for k in range(n)]
         self.state_pubs = [node.create_publisher(AgentState, T.state_topic(a), T.STREAM_QOS)
                            for a in self.agents]
+        # alive[k]: live writers of keeper k's decisions (DDS liveliness); None: no event yet
+        self.alive: list[int | None] = [None] * n
         self.decision_subs = [
-            node.create_subscription(Decision, T.decision_topic(a),
-                                     lambda msg, k=k: self.on_decision(k, msg), T.READER_QOS)
+            node.create_subscription(
+                Decision, T.decision_topic(a), lambda msg, k=k: self.on_decision(k, msg),
+                T.READER_QOS, event_callbacks=SubscriptionEventCallbacks(
+                    liveliness=lambda info, k=k: self.on_liveliness(k, info),
+                    use_default_callbacks=False))
             for k, a in enumerate(self.agents)]
+        self.liveliness_events = [e for sub in self.decision_subs for e in sub.event_handlers]
         self.episode_pub = node.create_publisher(EpisodeSummary, T.EPISODES, T.STREAM_QOS)
         self.clock_pub = node.create_publisher(Clock, T.CLOCK, T.STREAM_QOS)
         self.field_pub = node.create_publisher(MarkerArray, T.FIELD, T.STREAM_QOS)
@@ -155,6 +175,29 @@ class SimulatorNode:
                 " HoldBall instead", throttle_duration_sec=5.0)
         self.stale += 1
 
+    def on_liveliness(self, k: int, info) -> None:
+        self.alive[k] = int(info.alive_count)
+
+    def is_alive(self, k: int) -> bool:
+        """Keeper k's process is there: its decision writer is alive (before the first
+        liveliness event: it has a matched writer)."""
+        alive = self.alive[k]
+        if alive is None:
+            return self.decision_subs[k].get_publisher_count() > 0
+        return alive > 0
+
+    def missing(self) -> list[str]:
+        """What keepers_connected still waits for, one entry per topic."""
+        n = self.cfg.min_subscribers
+        out = [f"{p.topic_name}: {p.get_subscription_count()} of {n} readers"
+               for p in self.state_pubs if p.get_subscription_count() < n]
+        out += [f"{p.topic_name}: {p.get_subscription_count()} of {n - 1} readers"
+                for p in (self.clock_pub, self.episode_pub, self.field_pub)
+                if p.get_subscription_count() < n - 1]
+        out += [f"{s.topic_name}: no keeper" for s in self.decision_subs
+                if s.get_publisher_count() < 1]
+        return out
+
     def keepers_connected(self) -> bool:
         """Every state topic has its subscribers and every decision topic a publisher."""
         n = self.cfg.min_subscribers  # per state topic: its keeper + (n - 1) others (recorder)
@@ -170,7 +213,7 @@ def main(argv: list[str] | None = None) -> int:
     import rclpy
     from rclpy.signals import SignalHandlerOptions
 
-    from keepaway_sim.ros.sim_loop import SimLoop
+    from keepaway_sim.ros.sim_loop import NotConnected, SimLoop
 
     from keepaway_sim.ros.topics import use_fast_dds_profile
 
@@ -183,6 +226,10 @@ def main(argv: list[str] | None = None) -> int:
         signal.signal(sig, loop.request_stop)
     try:
         summary = loop.run()
+    except NotConnected as e:
+        sim.node.get_logger().error(str(e))
+        print(f"simulator: error: {e}", file=sys.stderr, flush=True)
+        return 1
     finally:
         loop.close()
         sim.node.destroy_node()

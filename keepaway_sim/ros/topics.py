@@ -1,6 +1,8 @@
 """Topic names and QoS profiles shared by every keepaway node (docs/architecture.md, Messages)."""
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.duration import Duration
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
+                       ReliabilityPolicy)
 
 EPISODES = "/keepaway/episodes"
 FIELD = "/keepaway/field"
@@ -13,6 +15,15 @@ DEPTH = 1000
 STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=DEPTH,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
+# A keeper's decisions: also asserts the writer's liveliness (done by DDS's own threads, so a
+# keeper starved of CPU stays alive; a killed one is not alive after the lease). In lockstep
+# the simulator waits for a live keeper and defaults only a dead or silent one.
+LIVELINESS_LEASE_S = 5.0
+DECISION_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=DEPTH,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.VOLATILE,
+                          liveliness=LivelinessPolicy.AUTOMATIC,
+                          liveliness_lease_duration=Duration(seconds=LIVELINESS_LEASE_S))
 # Readers keep all: a burst a reader is slow to take waits in its history, nothing is replaced.
 READER_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=DEPTH,
                         reliability=ReliabilityPolicy.RELIABLE,

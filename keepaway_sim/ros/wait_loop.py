@@ -4,7 +4,8 @@ rclpy's executors rebuild a wait set and a generator on every spin; this loop bu
 once (given subscriptions, every service of the node, given guard conditions), blocks in rcl_wait
 with the GIL released, then drains each ready subscription and serves each ready request. Services
 run their own callbacks, except those given a deferred handler (called with request and header, to
-answer later with `service.send_response`). Single-threaded: every callback runs in the caller.
+answer later with `service.send_response`), and given QoS event handlers (e.g. liveliness).
+Single-threaded: every callback runs in the caller.
 """
 
 from __future__ import annotations
@@ -19,11 +20,12 @@ class WaitLoop:
     """Wait on a node's hot subscriptions, services and guard conditions; dispatch the ready."""
 
     def __init__(self, node, subscriptions: Iterable = (), guards: Iterable = (),
-                 deferred: dict | None = None):
+                 deferred: dict | None = None, events: Iterable = ()):
         self._node = node
         self._deferred = {id(s): h for s, h in (deferred or {}).items()}
         self._subs = list(subscriptions)
         self._guards = list(guards)
+        self._events = list(events)  # rclpy EventHandlers (a subscription's event_handlers)
         self._stack: ExitStack | None = None
         self._build()
 
@@ -33,13 +35,16 @@ class WaitLoop:
         stack = ExitStack()
         for entity in [*self._subs, *self._services, *self._guards]:
             stack.enter_context(entity.handle)
+        for event in self._events:
+            stack.enter_context(event)
         stack.enter_context(self._node.context.handle)
         self._stack = stack
         self._sub_handles = [(s.handle, s.msg_type, s.raw, _wants_info(s)) for s in self._subs]
         self._srv_handles = [(s.handle, s, self._deferred.get(id(s))) for s in self._services]
         self._gc_handles = [(g.handle, g.callback) for g in self._guards]
         self._ws = _rclpy.WaitSet(len(self._subs), len(self._guards), 0, 0,
-                                  len(self._services), 0, self._node.context.handle)
+                                  len(self._services), len(self._events),
+                                  self._node.context.handle)
 
     def add_subscription(self, sub) -> None:
         """Add a subscription created after the loop (rebuilds the wait set)."""
@@ -56,6 +61,8 @@ class WaitLoop:
             ws.add_service(h)
         for h, _ in self._gc_handles:
             ws.add_guard_condition(h)
+        for event in self._events:
+            event.add_to_wait_set(ws)
         ws.wait(-1 if timeout_s < 0 else int(timeout_s * 1e9))
         done = 0
         for i, (h, msg_type, raw, callback) in enumerate(self._sub_handles):
@@ -68,6 +75,12 @@ class WaitLoop:
         for i, (h, srv, deferred) in enumerate(self._srv_handles):
             if ws.is_ready("service", i):
                 done += serve(h, srv, deferred)
+        for event in self._events:
+            if event.is_ready(ws):
+                info = event.take_data()
+                if info is not None:
+                    event.callback(info)
+                    done += 1
         return done
 
     def take_all(self) -> int:

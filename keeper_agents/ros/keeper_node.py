@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from keeper_agents.ros.patience import Patience
+
 
 @dataclass(frozen=True)
 class KeeperConfig:
@@ -51,6 +53,13 @@ class KeeperConfig:
     min_subscribers: int = 1
     """readers the Decision topic must have before the keeper joins (simulator + recorder: 2);
     the Experience topic needs one fewer"""
+    simulator_timeout_s: float = 120.0
+    """give up (exit 1) after this long without a state from the simulator or, before joining,
+    without the readers it needs; 0 = wait forever. Waiting is logged."""
+    checkpoint_every: int = 50
+    """write the checkpoint every N finished episodes, off the decision path (0: only at exit)"""
+    shutdown_timeout_s: float = 15.0
+    """after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done"""
 
 
 def parse_args(argv: list[str] | None) -> KeeperConfig:
@@ -70,9 +79,29 @@ def parse_args(argv: list[str] | None) -> KeeperConfig:
     p.add_argument("--learn", action=argparse.BooleanOptionalAction, default=True)
     p.add_argument("--min-subscribers", type=int, default=d.min_subscribers,
                    help="readers of its decisions before joining (with a recorder: 2)")
+    p.add_argument("--simulator-timeout", type=float, default=d.simulator_timeout_s,
+                   dest="simulator_timeout_s", metavar="S",
+                   help="exit 1 after S s without the simulator (0: wait forever; "
+                        "default %(default)s)")
+    p.add_argument("--checkpoint-every", type=int, default=d.checkpoint_every, metavar="N",
+                   help="write the checkpoint every N episodes (0: at exit only; "
+                        "default %(default)s)")
+    p.add_argument("--shutdown-timeout", type=float, default=d.shutdown_timeout_s,
+                   dest="shutdown_timeout_s", metavar="S",
+                   help="longest shutdown after a signal, s (default %(default)s)")
     from rclpy.utilities import remove_ros_args
     args = p.parse_args(remove_ros_args(sys.argv[1:] if argv is None else argv))
     cfg = KeeperConfig(**vars(args))
+    for name in ("simulator_timeout_s", "shutdown_timeout_s"):
+        value = getattr(cfg, name)
+        if not math.isfinite(value) or value < 0:
+            p.error(f"--{name[:-2].replace('_', '-')} must be a finite number >= 0, got {value}")
+    if cfg.shutdown_timeout_s == 0:
+        p.error("--shutdown-timeout must be > 0")
+    if cfg.checkpoint_every < 0:
+        p.error(f"--checkpoint-every must be >= 0, got {cfg.checkpoint_every}")
+    if cfg.min_subscribers < 1:
+        p.error(f"--min-subscribers must be >= 1, got {cfg.min_subscribers}")
     try:
         build_actor_parts(cfg)
     except (ValueError, OSError) as e:
@@ -101,6 +130,18 @@ def build_actor_parts(cfg: KeeperConfig):
         return task, k, seed, load_representation(cfg.checkpoint, task)
     plan = S.check_request(cfg.representation, cfg.params, S.FRESH, "")
     return task, k, seed, S.prepare(plan, task, seed)
+
+
+def weights_digest(rep) -> str:
+    """SHA-256 over a representation's learned arrays (names, dtypes, shapes, bytes): logged
+    when a keeper starts from a checkpoint, so a restart can be checked against the file."""
+    import hashlib
+    h = hashlib.sha256()
+    for key, a in sorted(rep.state_arrays().items()):
+        a = np.ascontiguousarray(a)
+        h.update(f"{key}:{a.dtype}:{a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
 
 
 def warm_up(cfg: KeeperConfig, task, made) -> None:
@@ -135,6 +176,7 @@ class KeeperNode:
 
         from keepaway_sim.ros import topics as T
         from keeper_agents.ros.actors import LearningActor, PolicyActor
+        from keeper_agents.ros.checkpointer import Checkpointer
 
         self.cfg = cfg
         self.task, self.index, self.seed, made = parts
@@ -151,7 +193,7 @@ class KeeperNode:
         a = cfg.agent
         self.state_sub = None  # created by join(): the simulator starts once it exists
         self.state_args = (AgentState, T.state_topic(a), self.on_state, T.READER_QOS)
-        self.decision_pub = node.create_publisher(Decision, T.decision_topic(a), T.STREAM_QOS)
+        self.decision_pub = node.create_publisher(Decision, T.decision_topic(a), T.DECISION_QOS)
         self.experience_pub = node.create_publisher(Experience, T.experience_topic(a),
                                                     T.STREAM_QOS)
         self.swap_srv = node.create_service(  # answered later by on_swap_request (deferred)
@@ -169,20 +211,31 @@ class KeeperNode:
         self.episode = -1
         self.decisions = self.states = self.swaps = 0
         self.t_decide = self.t_publish = 0.0
-        self.pending = None  # (header or None, plan, thread result)
+        self.pending = None  # (header or None, thread result) while a swap is being prepared
         self.pending_exp = None
+        self.simulator = Patience(f"the simulator's states on {T.state_topic(a)}",
+                                  cfg.simulator_timeout_s, self.log.info)
+        self.episodes_done = 0
+        self.checkpointer = None
+        if cfg.checkpoint_every and self.actor.representation is not None:
+            self.checkpointer = Checkpointer(self.checkpoint_path(), self.log.info,
+                                             self.log.warning)
 
     # ---- hot path ---------------------------------------------------------------------------
     def on_state(self, msg) -> None:
         """AgentState -> decision (if due) -> Decision, then its Experience; episode ends."""
         self.current = msg
         self.states += 1
+        self.simulator.heard()
         if msg.episode != self.episode:
             self.actor.drop_trajectory()  # a new episode without the old one's end: start over
             self.episode = msg.episode
         if msg.end_reason:
             self.actor.end_episode(msg.reward, msg.cycle)
             self.episode = -1
+            self.episodes_done += 1
+            if self.checkpointer and self.episodes_done % self.cfg.checkpoint_every == 0:
+                self.checkpointer.submit(self.actor.representation)
             return
         if not msg.must_decide:
             return
@@ -199,24 +252,40 @@ class KeeperNode:
         self.t_decide += t1 - t0
         self.t_publish += time.perf_counter() - t1
 
-    def join(self, timeout_s: float, stop: list) -> None:
-        """Subscribe to the state once enough readers (e.g. the recorder) see our topics, so
-        nothing we publish is missed by them; after timeout_s join anyway, with a warning."""
+    def readers_matched(self) -> bool:
         n = self.cfg.min_subscribers
-        deadline = time.monotonic() + timeout_s
-        while n > 1 and not stop and time.monotonic() < deadline and not (
-                self.decision_pub.get_subscription_count() >= n
-                and self.experience_pub.get_subscription_count() >= n - 1):
-            time.sleep(0.05)
-        if self.experience_pub.get_subscription_count() < n - 1:
-            self.log.warning(f"joining with fewer than {n - 1} readers of the experience")
-        self.state_sub = self.node.create_subscription(*self.state_args)
+        return (self.decision_pub.get_subscription_count() >= n
+                and self.experience_pub.get_subscription_count() >= n - 1)
 
-    def flush(self, timeout_s: float) -> None:
-        """Wait until every reader (e.g. the recorder) acknowledged our decisions/experience."""
+    def join(self, stop: list) -> bool:
+        """Subscribe to the state once every reader (e.g. the recorder) has matched our topics,
+        so nothing we publish is missed by them. False: stopped, or gave up waiting (logged)."""
+        n = self.cfg.min_subscribers
+        readers = Patience(f"the readers of its topics ({n} of {self.decision_pub.topic_name}, "
+                           f"{n - 1} of {self.experience_pub.topic_name}: the simulator"
+                           f"{' and the recorder' if n > 1 else ''})",
+                           self.cfg.simulator_timeout_s, self.log.info)
+        while not stop and not self.readers_matched():
+            if readers.check():
+                self.log.error(f"{readers.give_up_message()}: not joining")
+                return False
+            time.sleep(0.05)
+        self.state_sub = self.node.create_subscription(*self.state_args)
+        self.simulator.heard()
+        return not stop
+
+    def flush(self, timeout_s: float) -> bool:
+        """Wait (timeout_s in all) until every reader (e.g. the recorder) acknowledged our
+        decisions and experience; False if some were not (a reader gone or too slow)."""
         from rclpy.duration import Duration
+        deadline = time.monotonic() + timeout_s
+        acked = True
         for pub in (self.decision_pub, self.experience_pub):
-            pub.wait_for_all_acked(Duration(nanoseconds=int(timeout_s * 1e9)))
+            left = max(0.0, deadline - time.monotonic())
+            acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
+        if not acked:
+            self.log.warning(f"not every reader acknowledged everything within {timeout_s:g} s")
+        return acked
 
     def stats(self) -> str:
         """One line: states taken, decisions, mean time to decide and to publish."""
@@ -255,22 +324,26 @@ class KeeperNode:
             self.reply(header, False, f"rejected: {e}")
 
     def start_swap(self, name: str, parameters: str, method: str, source: str, header) -> None:
-        """Check the request (ValueError: nothing changes), then prepare it in a thread."""
+        """Refuse at once what needs no plugin to refuse (ValueError: nothing changes); check
+        the rest and prepare in a thread: checking parameters imports the plugin (torch for nn),
+        which must never delay a decision. The answer comes from on_swap_ready."""
         if self.actor.representation is None:
             raise ValueError(f"{self.cfg.agent} acts with the policy {self.actor.name!r}; "
                              "nothing to swap")
         if self.pending is not None:
             raise ValueError("a swap is already being prepared")
         from keeper_agents.ros import swap as S
-        plan = S.check_request(name, parameters, method, source)
+        from keeper_agents.ros.preload import preload_for
         # the source of complexify: a snapshot, so the old one can go on learning meanwhile
-        current = copy.deepcopy(self.actor.representation) if plan.method == "complexify" \
-            else None
+        current = copy.deepcopy(self.actor.representation) \
+            if S.normal_method(method) == "complexify" else None
         box: dict = {}
-        self.pending = (header, plan, box)
+        self.pending = (header, box)
 
         def work():
             try:
+                preload_for(name)  # torch's libraries, without holding the GIL
+                box["plan"] = plan = S.check_request(name, parameters, method, source)
                 box["rep"] = S.prepare(plan, self.task, self.seed, current, self.cfg.agent)
                 warm_up_representation(box["rep"], self.task)
             except Exception as e:  # noqa: BLE001 - reported through the response
@@ -281,12 +354,12 @@ class KeeperNode:
 
     def on_swap_ready(self) -> None:
         """Guard condition: the prepared representation replaces the old one, between decisions."""
-        header, plan, box = self.pending
+        header, box = self.pending
         self.pending = None
         try:
             if "error" in box:
                 raise box["error"]
-            new = box["rep"]
+            new, plan = box["rep"], box["plan"]
             new.explore = self.cfg.learn
             old = self.actor.swap(new)
         except Exception as e:  # noqa: BLE001 - every failure becomes the response
@@ -314,6 +387,8 @@ class KeeperNode:
                 if p.value == self.actor.name:
                     continue
                 try:
+                    from keeper_agents.ros.swap import check_name
+                    check_name(str(p.value))  # the rest is checked off the decision thread
                     self.start_swap(str(p.value), "", "fresh", "", None)
                 except Exception as e:  # noqa: BLE001 - becomes the parameter's rejection
                     return SetParametersResult(successful=False, reason=str(e))
@@ -348,7 +423,8 @@ def rclpy_parameter(name: str, value):
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: run the keeper until SIGINT/SIGTERM, then save its checkpoint."""
+    """Entry point: run the keeper until SIGINT/SIGTERM (or the simulator is gone longer than
+    --simulator-timeout: exit 1), then save its checkpoint; shutdown is bounded."""
     cfg = parse_args(argv)
     import rclpy
     from rclpy.signals import SignalHandlerOptions
@@ -365,22 +441,50 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    keeper.join(30.0, stop)
-    loop = WaitLoop(keeper.node, [keeper.state_sub], guards=[keeper.swap_ready],
-                    deferred={keeper.swap_srv: keeper.on_swap_request})
-    keeper.log.info(f"{cfg.agent} acting with {keeper.actor.name}")
+    rc = 0
+    try:
+        if keeper.join(stop):
+            rc = run(keeper, stop, WaitLoop)
+        elif not stop:
+            rc = 1  # gave up waiting for its readers (logged)
+        bound_shutdown(cfg.shutdown_timeout_s)
+        keeper.log.info(keeper.stats())
+        if keeper.checkpointer:
+            keeper.checkpointer.close(cfg.shutdown_timeout_s / 3)
+        if cfg.save_on_exit and keeper.actor.representation is not None:
+            keeper.log.info(f"saved {keeper.save()}")
+        keeper.flush(cfg.shutdown_timeout_s / 3)
+    finally:
+        keeper.node.destroy_node()
+        rclpy.try_shutdown()
+    return rc
+
+
+def run(keeper: KeeperNode, stop: list, wait_loop) -> int:
+    """Act until stopped (0) or the simulator has been silent past its timeout (1)."""
+    loop = wait_loop(keeper.node, [keeper.state_sub], guards=[keeper.swap_ready],
+                     deferred={keeper.swap_srv: keeper.on_swap_request})
+    rep = keeper.actor.representation
+    origin = (f" from checkpoint {keeper.cfg.checkpoint} (weights sha256 {weights_digest(rep)})"
+              if keeper.cfg.checkpoint and rep is not None else "")
+    keeper.log.info(f"{keeper.cfg.agent} acting with {keeper.actor.name}{origin}")
     try:
         while not stop:
             loop.spin_once(0.1)
-        keeper.log.info(keeper.stats())
-        keeper.flush(10.0)
-        if cfg.save_on_exit and keeper.actor.representation is not None:
-            keeper.log.info(f"saved {keeper.save()}")
+            if keeper.simulator.check():
+                keeper.log.error(f"{keeper.simulator.give_up_message()}: exiting "
+                                 "(--simulator-timeout 0 waits forever)")
+                return 1
+        return 0
     finally:
         loop.close()
-        keeper.node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+
+
+def bound_shutdown(timeout_s: float) -> None:
+    """Exit (1, with every thread's traceback on stderr) if shutting down takes over timeout_s:
+    faulthandler's watchdog is a C thread, so it fires even if rclpy or DDS hold the GIL."""
+    import faulthandler
+    faulthandler.dump_traceback_later(timeout_s, exit=True)
 
 
 if __name__ == "__main__":

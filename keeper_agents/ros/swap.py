@@ -3,7 +3,8 @@
 Methods: `fresh` (new representation), `checkpoint` (load source_path), and every transfer
 method of transfer_tools.methods (`complexify`, alias `complexification`, from the keeper's
 current representation; `value_to_value`, `policy_to_value`, ... from the experience recorded
-in the bag source_path). `check_request` raises ValueError with the reason; `prepare` builds.
+in the bag source_path). `check_request` raises ValueError with the reason; `prepare` builds. Both may import a
+plugin (torch for nn): keepers run them off the decision thread; `check_name` never imports one.
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from typing import Any
 
 from keeper_agents.representations import load_representation, make_representation
 from keeper_agents.representations.base import ValueRepresentation, resolve_params
-from keeper_agents.representations.registry import representation_class
+from keeper_agents.representations.registry import REGISTRY, representation_class
+
+REGISTRY_NAMES = frozenset(iter(REGISTRY))  # the names only: iterating imports no plugin
 
 FRESH = "fresh"
 CHECKPOINT = "checkpoint"
@@ -45,10 +48,22 @@ class SwapPlan:
     source_path: str
 
 
+def check_name(representation: str) -> None:
+    """ValueError unless `representation` is a registered name (imports no plugin)."""
+    if representation not in REGISTRY_NAMES:
+        raise ValueError(f"unknown representation {representation!r}; "
+                         f"valid: {sorted(REGISTRY_NAMES)}")
+
+
+def normal_method(method: str) -> str:
+    """The method a request names, aliases resolved ("" = fresh); no import."""
+    return ALIASES.get(method, method or FRESH)
+
+
 def check_request(representation: str, parameters: str, method: str,
                   source_path: str) -> SwapPlan:
     """A SwapPlan from the service fields, or ValueError saying what is wrong."""
-    method = ALIASES.get(method, method or FRESH)
+    method = normal_method(method)
     transfers = transfer_methods()
     if method not in (FRESH, CHECKPOINT, *transfers):
         raise ValueError(f"unknown method {method!r}; valid: {method_names()}")
