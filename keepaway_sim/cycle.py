@@ -34,7 +34,8 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
         carg2[i] = 0.0
     keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
     taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
-    apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr)
+    apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr,
+                   off + 2 + 3 * p + n)  # = layout.kick_noise_offset(n, m)
     move_all(pos, vel, acc, noise, off, p, pr)
     if pr[L.COLLISIONS] > 0.0:
         resolve_collisions(pos, vel, p, pr)

@@ -14,7 +14,7 @@ import numpy as np
 from keepaway_sim import layout as L
 from keepaway_sim.cycle import make_scratch, step_world
 from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, make_rng
-from keepaway_sim.params import KeepawayParams, ServerParams, pack_params
+from keepaway_sim.params import KeepawayParams, ServerParams, pack_params, physics_preset
 from keepaway_sim.referee import reset_world, update_control
 from keepaway_sim.state_vars import state_vector
 from keepaway_sim.task import TaskConfig
@@ -51,7 +51,7 @@ class KeepawayGame:
         self.task = task if task is not None else TaskConfig()
         if not isinstance(self.task, TaskConfig):
             raise TypeError(f"task must be a TaskConfig, got {type(self.task).__name__}")
-        self.params = params if params is not None else ServerParams()
+        self.params = params if params is not None else physics_preset(self.task.physics)
         self.behaviour = behaviour if behaviour is not None else KeepawayParams()
         self.noise = bool(noise)
         self.seed = seed

@@ -47,7 +47,13 @@ HOLD_STILL_DIST = 36
 # derived / task
 KICKABLE_DIST = 37
 HALF_REGION = 38
-N_PARAMS = 39
+# fidelity switches (params.py): kick noise 0 = v9 / 1 = v12, movement noise 0 = axis / 1 = polar
+KICK_NOISE = 39
+MOVEMENT_NOISE = 40
+MIN_DASH_POWER = 41
+MAX_DASH_POWER = 42
+SERVER_REFEREE = 43
+N_PARAMS = 44
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode
@@ -79,9 +85,15 @@ END_REASONS = (None, "ball_out", "taken")
 
 # ---- uniforms in [0, 1) drawn per cycle / per reset (see noise.py) ----
 def cycle_noise_size(n_keepers: int, n_takers: int) -> int:
-    """Per cycle: ball 2, each player 2 (movement) + 1 (turn), one per keeper for kernel random."""
+    """Per cycle: ball 2, each player 2 (movement) + 1 (turn), one per keeper for kernel random,
+    then 2 per player for kick noise (kick_noise_offset), drawn whether or not anyone kicks."""
     players = n_keepers + n_takers
-    return 2 + 3 * players + n_keepers
+    return 2 + 3 * players + n_keepers + 2 * players
+
+
+def kick_noise_offset(n_keepers: int, n_takers: int) -> int:
+    """Start of the 2-per-player kick-noise uniforms within a cycle's block."""
+    return 2 + 3 * (n_keepers + n_takers) + n_keepers
 
 
 def reset_noise_size(n_keepers: int, n_takers: int) -> int:

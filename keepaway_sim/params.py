@@ -1,8 +1,19 @@
-"""Physics and behaviour constants as dataclasses with the published defaults.
+"""Physics and behaviour constants as dataclasses with the published defaults; physics presets.
 
 Source, once for all fields: RoboCup soccer server (rcssserver) version-9 default ``server.conf``
 and the UT Austin Keepaway framework (Stone, Sutton, Kuhlmann 2005), as collected in
 ``shared/reference/keepaway.md``. Distances in metres, speeds in metres per 100 ms cycle.
+
+Presets (``physics_preset(name)``, names in ``PHYSICS_PRESETS``): ``v9`` = the ServerParams
+defaults (the server of the paper's era); ``server19`` = rcssserver 19's defaults from its
+``src/serverparam.cpp`` (BALL_SPEED_MAX 3.0 "[12.0.0] 2.7 -> 3.0", PLAYER_SPEED_MAX 1.05
+"[13.0.0] 1.2 -> 1.05", KICK_RAND 0.1 "[12.0.0] 0.0 -> 0.1", MIN_DASH_POWER 0.0
+"[17.0.0] -100.0 -> 0.0") with the kick noise and polar movement noise of ``src/player.cpp`` /
+``src/object.cpp`` (since server 12). Everything else Keepaway touches is unchanged between them
+(sizes, decays, rands, accel limits, power rates, kickable margin, inertia moment). Stamina is
+not modelled in either: the Keepaway start script runs the server with stamina_inc_max 3500
+(tjpalmer/keepaway keepaway.py), so recovery exceeds any dash and stamina_max (4000 v9, 8000
+server 19) never binds; the keepaway referee also restores stamina at every reset.
 """
 
 from __future__ import annotations
@@ -14,6 +25,10 @@ import numpy as np
 
 from keepaway_sim import layout as L
 from keepaway_sim.task import TaskConfig
+
+
+# string switches of ServerParams and their codes in the kernels' parameter vector
+_CHOICES = {"kick_noise": {"v9": 0.0, "v12": 1.0}, "movement_noise": {"axis": 0.0, "polar": 1.0}}
 
 
 @dataclass(frozen=True)
@@ -47,13 +62,26 @@ class ServerParams:
     dash_power_rate: float = 0.006
     """Player acceleration per unit dash power."""
     kick_rand: float = 0.0
-    """Kick noise (0 in v9; kept for completeness, unused when 0)."""
+    """Kick noise factor (0 in v9, 0.1 since server 12); see kick_noise for the formula."""
+    kick_noise: str = "v9"
+    """Kick noise formula. "v9": uniform +-kick_rand*power/max_power per axis (server 9's
+    Player::kick, pfr 8/14/00); "v12": polar, length U(0, kick_rand*power/max_power*(pos_rate +
+    speed_rate)) with pos_rate = 0.5 + 0.25*(dir_diff/pi + gap/kickable_margin) and speed_rate =
+    0.5 + 0.5*|ball v|/(ball_speed_max*ball_decay), direction U(-pi, pi) (server 12+, akiyama
+    2008-01-30)."""
+    movement_noise: str = "axis"
+    """Movement noise of ball and players. "axis": uniform +-rand*|v| per component (before
+    server 12); "polar": length U(0, rand*|v|), direction U(-pi, pi) (MPObject::noise since 12)."""
+    min_dash_power: float = -100.0
+    """Lowest dash power (v9 -100: backward dashes; server 17+ 0: negative dashes do nothing)."""
+    max_dash_power: float = 100.0
+    """Highest dash power."""
     inertia_moment: float = 5.0
     """Turn inertia: actual turn = moment / (1 + inertia_moment * |v|)."""
     min_power: float = -100.0
-    """Lowest kick/dash power."""
+    """Lowest kick power."""
     max_power: float = 100.0
-    """Highest kick/dash power."""
+    """Highest kick power."""
     min_moment: float = -180.0
     """Lowest turn moment (degrees)."""
     max_moment: float = 180.0
@@ -64,13 +92,23 @@ class ServerParams:
     """Separate overlapping objects and damp their velocities by -0.1, as the server does."""
 
     def __post_init__(self) -> None:
+        for name, choices in _CHOICES.items():
+            if getattr(self, name) not in choices:
+                raise ValueError(f"ServerParams.{name} must be one of {sorted(choices)}, got "
+                                 f"{getattr(self, name)!r}")
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name in ("min_power", "min_moment", "collisions"):
+            if f.name in ("min_power", "min_moment", "min_dash_power", "collisions") or (
+                    f.name in _CHOICES):
                 continue
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"ServerParams.{f.name} must be a finite number >= 0, got "
                                  f"{value!r}")
+        if not (isinstance(self.min_dash_power, (int, float))
+                and math.isfinite(self.min_dash_power)
+                and self.min_dash_power <= self.max_dash_power):
+            raise ValueError(f"ServerParams.min_dash_power must be a finite number <= "
+                             f"max_dash_power, got {self.min_dash_power!r}")
         for name in ("ball_decay", "player_decay"):
             if getattr(self, name) > 1.0:
                 raise ValueError(f"ServerParams.{name} must be in [0, 1], got "
@@ -118,6 +156,12 @@ class KeepawayParams:
     """Keepers beyond the third start uniformly within +-this of the centre, per axis (m)."""
     reset_ball_inset: float = 4.0
     """The ball starts this far in from the first keeper corner, per axis (m)."""
+    server_referee: bool = True
+    """The server's KeepawayRef (rcssserver src/referee.cpp): a taker within kickable distance
+    counts a take cycle even with a keeper there, a keeper alone resets the count, nobody leaves
+    it; the turnover is declared at the next cycle's check, after the ball-out check; the reset
+    rotates the corner assignment over all keepers. False: the earlier simplified rule (any
+    cycle without a taker resets, turnover declared at once, rotation over three corners)."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -134,8 +178,11 @@ class KeepawayParams:
 
 def pack_params(task: TaskConfig, server: ServerParams | None = None,
                 keepaway: KeepawayParams | None = None, noise: bool = True) -> np.ndarray:
-    """Flatten the constants into the kernels' float64 vector (layout.py); noise=False: rand 0."""
-    server = server or ServerParams()
+    """Flatten the constants into the kernels' float64 vector (layout.py); noise=False: rand 0.
+
+    ``server`` None: the task's physics preset (task.physics).
+    """
+    server = server if server is not None else physics_preset(task.physics)
     keepaway = keepaway or KeepawayParams()
     if not isinstance(server, ServerParams):
         raise TypeError(f"params must be a ServerParams, got {type(server).__name__}")
@@ -144,7 +191,8 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
     pr = np.zeros(L.N_PARAMS, dtype=np.float64)
     s = asdict(server)
     for name in s:
-        pr[getattr(L, name.upper())] = float(s[name])
+        value = _CHOICES[name][s[name]] if name in _CHOICES else s[name]
+        pr[getattr(L, name.upper())] = float(value)
     k = asdict(keepaway)
     for name in k:
         pr[getattr(L, name.upper())] = float(k[name])
@@ -155,3 +203,26 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
     pr[L.KICKABLE_DIST] = server.kickable_distance
     pr[L.HALF_REGION] = task.region_size_m / 2.0
     return pr
+
+
+PHYSICS_PRESETS: dict[str, ServerParams] = {
+    "v9": ServerParams(),
+    "server19": ServerParams(ball_speed_max=3.0, player_speed_max=1.05, kick_rand=0.1,
+                             kick_noise="v12", movement_noise="polar", min_dash_power=0.0),
+}
+"""Physics presets by name (module docstring): the paper's era (v9, default) and server 19."""
+
+DEFAULT_PHYSICS = "v9"
+
+
+def check_physics_name(name: str) -> str:
+    """``name`` if it is a preset, else ValueError listing the valid names."""
+    if not isinstance(name, str) or name not in PHYSICS_PRESETS:
+        raise ValueError(f"unknown physics preset {name!r}; valid: "
+                         f"{', '.join(sorted(PHYSICS_PRESETS))}")
+    return name
+
+
+def physics_preset(name: str) -> ServerParams:
+    """The ServerParams of a named preset ("v9", "server19"); ValueError for other names."""
+    return PHYSICS_PRESETS[check_physics_name(name)]

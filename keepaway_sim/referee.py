@@ -1,9 +1,11 @@
 """Keepaway referee: reset placement, episode endings (ball out, 4-cycle taker control), deciders.
 
-Reset (framework's layout): the first three keepers take the bottom-left, bottom-right and
-top-right corners in an order rotated at random, each uniformly 0..3 m inside per axis; further
-keepers start within +-1 m of the centre; all takers start 0..3 m inside the top-left corner; the
-ball starts 4 m in (per axis) from the bottom-left corner, next to whichever keeper holds it.
+As the server's KeepawayRef (rcssserver src/referee.cpp, analyse / resetField) when
+KeepawayParams.server_referee is on (default). Reset: keeper slots 0, 1, 2 are the bottom-left,
+bottom-right and top-right corners (each uniformly 0..3 m inside per axis), slots >= 3 the centre
+(+-1 m); keeper i takes slot (r + i) mod n for a random r in 0..n-1; all takers start 0..3 m
+inside the top-left corner; the ball starts 4 m in (per axis) from the bottom-left corner.
+Off: r is drawn over the three corners and keepers beyond the third always start at the centre.
 """
 
 from __future__ import annotations
@@ -31,12 +33,14 @@ def reset_world(pos, vel, body, ist, noise, off, n, m, pr):
     """Place a new episode using noise[off : off + 1 + 2(n+m)] and clear the episode counters."""
     half = pr[L.HALF_REGION]
     spread = pr[L.RESET_CORNER_SPREAD]
-    rot = min(int(noise[off] * 3.0), 2)
+    slots = n if pr[L.SERVER_REFEREE] > 0.0 else 3
+    rot = min(int(noise[off] * slots), slots - 1)
     for i in range(n):
         u0 = noise[off + 1 + 2 * i]
         u1 = noise[off + 2 + 2 * i]
-        if i < 3:
-            x, y = _corner_point((rot + i) % 3, u0, u1, half, spread)
+        slot = (rot + i) % slots if i < 3 or slots > 3 else 3
+        if slot < 3:
+            x, y = _corner_point(slot, u0, u1, half, spread)
         else:
             c = pr[L.RESET_CENTRE_SPREAD]
             x, y = c * (2.0 * u0 - 1.0), c * (2.0 * u1 - 1.0)
@@ -76,12 +80,42 @@ def kickable(pos, i, ball, pr):
 
 @njit(cache=True)
 def referee_check(pos, ist, n, m, pr):
-    """After the motion: count taker control and end the episode (ball out first, then taken).
+    """After the motion and collisions: end the episode or update the take counter.
 
-    A cycle counts whenever a taker can kick the ball, even if a keeper can kick it too.
+    server_referee (KeepawayRef::analyse): ball out of the region ends it first; else a counter
+    that reached take_cycles at an earlier check ends it; else a taker within kickable distance
+    (strictly, as the referee tests) adds one, a keeper with no taker resets it, nobody leaves
+    it. Off: a taker adds one, anything else resets, and the count ends it in the same check.
     """
     ball = n + m
     half = pr[L.HALF_REGION]
+    kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]
+    out = abs(pos[ball, 0]) >= half or abs(pos[ball, 1]) >= half
+    if pr[L.SERVER_REFEREE] > 0.0:
+        if out:
+            ist[L.DONE] = 1
+            ist[L.END_REASON] = L.END_BALL_OUT
+            return
+        if ist[L.TAKE_COUNT] >= int(pr[L.TAKE_CYCLES]):
+            ist[L.DONE] = 1
+            ist[L.END_REASON] = L.END_TAKEN
+            return
+        keeper_has = False
+        for i in range(n):
+            dx = pos[ball, 0] - pos[i, 0]
+            dy = pos[ball, 1] - pos[i, 1]
+            if dx * dx + dy * dy < kd2:
+                keeper_has = True
+                break
+        for j in range(n, n + m):
+            dx = pos[ball, 0] - pos[j, 0]
+            dy = pos[ball, 1] - pos[j, 1]
+            if dx * dx + dy * dy < kd2:
+                ist[L.TAKE_COUNT] += 1
+                return
+        if keeper_has:
+            ist[L.TAKE_COUNT] = 0
+        return
     taker_has = False
     for j in range(n, n + m):
         if kickable(pos, j, ball, pr):
@@ -91,7 +125,7 @@ def referee_check(pos, ist, n, m, pr):
         ist[L.TAKE_COUNT] += 1
     else:
         ist[L.TAKE_COUNT] = 0
-    if abs(pos[ball, 0]) >= half or abs(pos[ball, 1]) >= half:
+    if out:
         ist[L.DONE] = 1
         ist[L.END_REASON] = L.END_BALL_OUT
     elif ist[L.TAKE_COUNT] >= int(pr[L.TAKE_CYCLES]):

@@ -18,6 +18,8 @@ class TaskConfig:
     """Takers M (>= 1)."""
     region_size_m: float = 20.0
     """Side of the square region in metres (the framework's default is 20 m for any team size)."""
+    physics: str = "v9"
+    """Physics preset name (params.PHYSICS_PRESETS): "v9" (the paper's era) or "server19"."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.n_keepers, int) or self.n_keepers < 2:
@@ -32,14 +34,18 @@ class TaskConfig:
             raise ValueError(f"region_size_m must be >= 8 m (reset places the ball 4 m in from a "
                              f"corner), got {self.region_size_m!r}")
         object.__setattr__(self, "region_size_m", size)
+        from keepaway_sim.params import check_physics_name  # params imports this module
+
+        check_physics_name(self.physics)
 
     @classmethod
-    def from_name(cls, name: str, region_size_m: float = 20.0) -> "TaskConfig":
+    def from_name(cls, name: str, region_size_m: float = 20.0,
+                  physics: str = "v9") -> "TaskConfig":
         """Parse "3v2"-style names; ValueError names the valid form."""
         match = _NAME.match(str(name).strip())
         if match is None:
             raise ValueError(f"task name must look like '3v2' (keepers 'v' takers), got {name!r}")
-        return cls(int(match.group(1)), int(match.group(2)), region_size_m)
+        return cls(int(match.group(1)), int(match.group(2)), region_size_m, physics)
 
     @property
     def name(self) -> str:

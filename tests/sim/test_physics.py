@@ -147,7 +147,9 @@ def test_collision_separates_player_and_ball(world):
     pos[1] = (0.2, 0.0)
     vel[1] = (-1.0, 0.0)
     resolve_collisions(pos, vel, 1, pr)
-    assert np.hypot(*pos[1]) == pytest.approx(0.385)
+    # both moved apart about the midpoint (0.1, 0) to the touching distance 0.385
+    assert tuple(pos[1]) == pytest.approx((0.1 + 0.1925, 0.0))
+    assert tuple(pos[0]) == pytest.approx((0.1 - 0.1925, 0.0))
     assert vel[1, 0] == pytest.approx(0.1)
 
 
