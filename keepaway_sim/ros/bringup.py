@@ -326,7 +326,27 @@ def summarize(args, progress, died, keeper_rcs, rec_rc, keepers, interrupted) ->
            "bag": args.record, "durations": durations}
     if args.record and rec_rc == 0:
         out["topics"] = bag_topics(args.record)
+        out["bag_incomplete"] = bag_shortfall(out)
     return out
+
+
+def bag_shortfall(s: dict) -> list[str]:
+    """What the bag lacks compared with the simulator's own counts (empty: complete): every
+    state of every cycle and episode end, every episode summary, every decision received."""
+    topics, missing = s["topics"], []
+    if s["total_cycles"] is None:
+        return missing
+
+    def short(topic: str, want: int) -> None:
+        have = topics.get(topic, ("", 0))[1]
+        if have < want:
+            missing.append(f"{topic}: {have} of {want} messages")
+
+    for agent, received in (s["received"] or {}).items():
+        short(f"/keepaway/{agent}/state", s["total_cycles"] + s["episodes"])
+        short(f"/keepaway/{agent}/decision", received)
+    short("/keepaway/episodes", s["episodes"])
+    return missing
 
 
 def print_summary(s: dict) -> None:
@@ -343,6 +363,8 @@ def print_summary(s: dict) -> None:
         print(f"bag: {s['bag']}")
         for topic, (type_name, count) in sorted(s.get("topics", {}).items()):
             print(f"  {topic:34s} {type_name:38s} {count:8d}")
+        for line in s.get("bag_incomplete", []):
+            print(f"bag incomplete: {line}")
 
 
 def main(argv: list[str] | None = None, prog: str = "bringup") -> int:
@@ -353,7 +375,7 @@ def main(argv: list[str] | None = None, prog: str = "bringup") -> int:
         print(json.dumps(summary), flush=True)
     else:
         print_summary(summary)
-    if summary["died"]:
+    if summary["died"] or summary.get("bag_incomplete"):
         return 1
     return 130 if summary["interrupted"] else 0
 

@@ -99,3 +99,17 @@ def test_swap_checks_on_the_decision_thread_import_no_plugin():
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                             timeout=300)
     assert result.returncode == 0, result.stderr
+
+
+def test_bringup_finds_what_a_bag_lacks():
+    from keepaway_sim.ros.bringup import bag_shortfall
+    s = {"total_cycles": 100, "episodes": 4, "received": {"keeper_0": 30, "keeper_1": 20},
+         "topics": {"/keepaway/keeper_0/state": ("AgentState", 104),
+                    "/keepaway/keeper_1/state": ("AgentState", 104),
+                    "/keepaway/keeper_0/decision": ("Decision", 30),
+                    "/keepaway/episodes": ("EpisodeSummary", 4)}}
+    assert bag_shortfall(s) == ["/keepaway/keeper_1/decision: 0 of 20 messages"]
+    s["topics"]["/keepaway/keeper_1/decision"] = ("Decision", 21)
+    assert bag_shortfall(s) == []
+    s["topics"]["/keepaway/keeper_0/state"] = ("AgentState", 103)
+    assert bag_shortfall(s) == ["/keepaway/keeper_0/state: 103 of 104 messages"]
