@@ -134,6 +134,8 @@ class SimLoop:
         self.begin_cycle()
         if self.sim.due:
             self.collect_lockstep()
+            if self.stop and self.sim.due:
+                return  # interrupted while waiting: the cycle is not played, nobody defaulted
         self.step()
 
     def collect_lockstep(self) -> None:

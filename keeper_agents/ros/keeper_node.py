@@ -257,9 +257,10 @@ class KeeperNode:
         return (self.decision_pub.get_subscription_count() >= n
                 and self.experience_pub.get_subscription_count() >= n - 1)
 
-    def join(self, stop: list) -> bool:
+    def join(self, stop: list, loop) -> bool:
         """Subscribe to the state once every reader (e.g. the recorder) has matched our topics,
-        so nothing we publish is missed by them. False: stopped, or gave up waiting (logged)."""
+        so nothing we publish is missed by them; services are served meanwhile (`loop`).
+        False: stopped, or gave up waiting (logged)."""
         n = self.cfg.min_subscribers
         readers = Patience(f"the readers of its topics ({n} of {self.decision_pub.topic_name}, "
                            f"{n - 1} of {self.experience_pub.topic_name}: the simulator"
@@ -269,8 +270,9 @@ class KeeperNode:
             if readers.check():
                 self.log.error(f"{readers.give_up_message()}: not joining")
                 return False
-            time.sleep(0.05)
+            loop.spin_once(0.05)
         self.state_sub = self.node.create_subscription(*self.state_args)
+        loop.add_subscription(self.state_sub)
         self.simulator.heard()
         return not stop
 
@@ -441,12 +443,19 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    rep = keeper.actor.representation
+    origin = (f" from checkpoint {keeper.cfg.checkpoint} (weights sha256 {weights_digest(rep)})"
+              if keeper.cfg.checkpoint and rep is not None else "")
+    keeper.log.info(f"{keeper.cfg.agent} acting with {keeper.actor.name}{origin}")
     rc = 0
+    loop = WaitLoop(keeper.node, [], guards=[keeper.swap_ready],
+                    deferred={keeper.swap_srv: keeper.on_swap_request})
     try:
-        if keeper.join(stop):
-            rc = run(keeper, stop, WaitLoop)
+        if keeper.join(stop, loop):
+            rc = run(keeper, stop, loop)
         elif not stop:
             rc = 1  # gave up waiting for its readers (logged)
+        loop.close()
         bound_shutdown(cfg.shutdown_timeout_s)
         keeper.log.info(keeper.stats())
         if keeper.checkpointer:
@@ -455,29 +464,21 @@ def main(argv: list[str] | None = None) -> int:
             keeper.log.info(f"saved {keeper.save()}")
         keeper.flush(cfg.shutdown_timeout_s / 3)
     finally:
+        loop.close()
         keeper.node.destroy_node()
         rclpy.try_shutdown()
     return rc
 
 
-def run(keeper: KeeperNode, stop: list, wait_loop) -> int:
+def run(keeper: KeeperNode, stop: list, loop) -> int:
     """Act until stopped (0) or the simulator has been silent past its timeout (1)."""
-    loop = wait_loop(keeper.node, [keeper.state_sub], guards=[keeper.swap_ready],
-                     deferred={keeper.swap_srv: keeper.on_swap_request})
-    rep = keeper.actor.representation
-    origin = (f" from checkpoint {keeper.cfg.checkpoint} (weights sha256 {weights_digest(rep)})"
-              if keeper.cfg.checkpoint and rep is not None else "")
-    keeper.log.info(f"{keeper.cfg.agent} acting with {keeper.actor.name}{origin}")
-    try:
-        while not stop:
-            loop.spin_once(0.1)
-            if keeper.simulator.check():
-                keeper.log.error(f"{keeper.simulator.give_up_message()}: exiting "
-                                 "(--simulator-timeout 0 waits forever)")
-                return 1
-        return 0
-    finally:
-        loop.close()
+    while not stop:
+        loop.spin_once(0.1)
+        if keeper.simulator.check():
+            keeper.log.error(f"{keeper.simulator.give_up_message()}: exiting "
+                             "(--simulator-timeout 0 waits forever)")
+            return 1
+    return 0
 
 
 def bound_shutdown(timeout_s: float) -> None:

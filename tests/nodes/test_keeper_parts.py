@@ -113,3 +113,18 @@ def test_bringup_finds_what_a_bag_lacks():
     assert bag_shortfall(s) == []
     s["topics"]["/keepaway/keeper_0/state"] = ("AgentState", 103)
     assert bag_shortfall(s) == ["/keepaway/keeper_0/state: 103 of 104 messages"]
+
+
+def test_a_stuck_shutdown_is_ended_with_every_threads_traceback():
+    # the main thread blocks in C holding the GIL (as a stuck rcl/DDS call may): the watchdog,
+    # a C thread, still ends the process
+    code = ("import ctypes, time\n"
+            "from keeper_agents.ros.keeper_node import bound_shutdown\n"
+            "bound_shutdown(1.0)\n"
+            "ctypes.pythonapi.PyOS_snprintf  # loaded\n"
+            "libc = ctypes.PyDLL(None)\n"  # PyDLL: the call keeps the GIL
+            "libc.sleep(600)\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 1
+    assert "Timeout" in result.stderr and "most recent call first" in result.stderr

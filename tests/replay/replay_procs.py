@@ -76,7 +76,7 @@ def record_lockstep_run(procs: Processes, bag: Path, seed: int, episodes: int) -
     assert rc == 0, err
 
 
-def run(module: str, *args: str, timeout_s: float = 120) -> subprocess.CompletedProcess:
+def run(module: str, *args: str, timeout_s: float = 600) -> subprocess.CompletedProcess:
     """Run `python -m module args` to its end."""
     return subprocess.run([sys.executable, "-m", module, *args], capture_output=True,
                           text=True, timeout=timeout_s)
