@@ -1,4 +1,6 @@
 """ament_python package `keepaway`: the simulator, the keeper learners and the transfer tools."""
+from glob import glob
+
 from setuptools import find_packages, setup
 
 PACKAGE = "keepaway"
@@ -33,6 +35,9 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
+        # scripts/install_ament_layout.py puts the same files there for the editable install.
+        (f"share/{PACKAGE}/launch", sorted(glob("launch/*.launch.py"))),
+        (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
     ],
     install_requires=["setuptools"],
     zip_safe=True,

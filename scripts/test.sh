@@ -1,9 +1,35 @@
 #!/usr/bin/env bash
 # Run the test suite, set-up included: scripts/setup.sh (quick when nothing changed), then pytest.
 # Extra arguments go to pytest, e.g. `scripts/test.sh tests/sim -x`.
+#
+# The conformance tests (tests/conformance) check the package with the real ROS 2 tools (ros2cli,
+# launch) from the vendored bundle (../shared/vendor beside the clone, or KEEPAWAY_ROS2_TOOLS_BUNDLE):
+# they go into a venv of their own (build/ros2-tools-venv, made by the same set-up), so the user's
+# .venv keeps the minimal `ros2` and the product never needs them. Without the bundle (or with
+# KEEPAWAY_NO_ROS2_TOOLS=1) those tests are skipped and say why.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 VENV=${KEEPAWAY_VENV:-$ROOT/.venv}
 bash "$ROOT/scripts/setup.sh"
+
+find_bundle() {
+  local dir
+  for dir in ${KEEPAWAY_ROS2_TOOLS_BUNDLE:-} "$ROOT/../shared/vendor" "$ROOT/../../shared/vendor"; do
+    [[ -f $dir/install-ros2-tools.sh ]] && { (cd "$dir" && pwd); return; }
+  done
+  return 0
+}
+if [[ ${KEEPAWAY_NO_ROS2_TOOLS:-0} != 1 ]]; then
+  BUNDLE=$(find_bundle)
+  if [[ -n $BUNDLE ]]; then
+    TOOLS_VENV=${KEEPAWAY_ROS2_TOOLS_VENV:-$ROOT/build/ros2-tools-venv}
+    echo "test: real ROS 2 tools from $BUNDLE into $TOOLS_VENV"
+    KEEPAWAY_VENV=$TOOLS_VENV KEEPAWAY_NO_RAY=1 bash "$ROOT/scripts/setup.sh"
+    bash "$BUNDLE/install-ros2-tools.sh" "$TOOLS_VENV"
+    export KEEPAWAY_ROS2_TOOLS_VENV=$TOOLS_VENV
+  else
+    echo "test: no ROS 2 tools bundle (../shared/vendor): conformance tests will be skipped"
+  fi
+fi
 cd "$ROOT"
 exec "$VENV/bin/python" -m pytest "$@"

@@ -17,7 +17,10 @@ import time
 from pathlib import Path
 
 from keepaway_sim import TaskConfig
-from keepaway_sim.ros.processes import Child
+from keepaway_sim.ros.processes import Child, end_with_ros2_parent
+
+# Signals that end a run the way Ctrl-C does: nodes stopped in order, bag closed, checkpoints saved.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
@@ -147,9 +150,10 @@ def bag_topics(path: str) -> dict[str, tuple[str, int]]:
 def run(args) -> dict:
     """Start everything, supervise until the run ends or a signal; stop in order; summarize."""
     sim, keepers, recorder = make_children(args)
-    stop = []
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: stop.append(True))
+    stop: list[int] = []  # the stop signals received
+    for sig in STOP_SIGNALS:
+        signal.signal(sig, lambda signum, _: stop.append(signum))
+    end_with_ros2_parent(signal.SIGTERM)  # under the real `ros2 run`, which forwards no SIGTERM
     died: list[str] = []
     if recorder:
         recorder.start()
@@ -182,7 +186,9 @@ def run(args) -> dict:
         rec_rc = recorder.stop(20.0) if recorder else None
     if sim_rc not in (0, None) and not stop:
         died.append(f"simulator (pid {sim.pid}) exited with {sim_rc}")
-    return summarize(args, progress, died, keeper_rcs, rec_rc, keepers, bool(stop))
+    summary = summarize(args, progress, died, keeper_rcs, rec_rc, keepers, bool(stop))
+    summary["signal"] = signal.Signals(stop[0]).name if stop else None
+    return summary
 
 
 def restart(child: Child, args) -> None:
@@ -232,16 +238,20 @@ def print_summary(s: dict) -> None:
 
 
 def main(argv: list[str] | None = None, prog: str = "bringup") -> int:
-    """Entry point: run, print the summary; 1 if a process died, 130 if interrupted."""
+    """Entry point: run, print the summary; 1 if a process died, 128 + N if stopped by signal N
+    (130 for Ctrl-C)."""
     args = parse_args(argv, prog)
     summary = run(args)
-    if args.json:
-        print(json.dumps(summary), flush=True)
-    else:
-        print_summary(summary)
+    try:
+        if args.json:
+            print(json.dumps(summary), flush=True)
+        else:
+            print_summary(summary)
+    except OSError:  # the terminal went away (SIGHUP) or nobody reads: the run is saved anyway
+        pass
     if summary["died"]:
         return 1
-    return 130 if summary["interrupted"] else 0
+    return 128 + signal.Signals[summary["signal"]] if summary["interrupted"] else 0
 
 
 if __name__ == "__main__":
