@@ -237,10 +237,18 @@ class Processes:
         self.remember_tree()
         return stop(self.procs[name], sig, timeout_s, group)
 
-    def close(self) -> None:
+    def close(self, timeout_s: float = 30) -> None:
+        """Ctrl-C to every process group at once, wait, then SIGKILL what is left."""
         self.remember_tree()
-        for proc in reversed(list(self.procs.values())):
-            stop(proc, signal.SIGINT, 30)
+        running = [p for p in self.procs.values() if p.poll() is None]
+        for proc in running:
+            try:
+                os.killpg(proc.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + timeout_s
+        for proc in self.procs.values():
+            stop(proc, signal.SIGINT, max(0.1, deadline - time.monotonic()))
         for pid in wait_gone(self.pids, 10):
             try:
                 os.kill(pid, signal.SIGKILL)

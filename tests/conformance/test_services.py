@@ -18,9 +18,9 @@ def call(ros2, service, request: str):
     result = ros2.until(["service", "call", *service, request],
                         lambda r: r.returncode == 0 and "response:" in r.stdout,
                         timeout_s=240, per_call_s=180)
-    m = re.search(r"success=(True|False), message='(.*)'\)", result.stdout, re.DOTALL)
+    m = re.search(r"success=(True|False), message=(['\"])(.*)\2\)", result.stdout, re.DOTALL)
     assert m, result.stdout
-    return m.group(1) == "True", m.group(2)
+    return m.group(1) == "True", m.group(3)
 
 
 def still_running(graph, ros2):
