@@ -1,6 +1,6 @@
 """Benchmark keeper policies in the simulator: hold time (95% CI) and how episodes end.
 
-Usage: python benchmarks/sim_policies.py [--episodes 1000] [--seed 0]
+Usage: python benchmarks/sim_policies.py [--episodes 1000] [--seed 0] [--physics v9|server19]
 Prints one markdown table row per (task, region, policy).
 """
 
@@ -22,14 +22,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=1000)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-noise", action="store_true")
+    p.add_argument("--physics", default="v9", help="physics preset (default %(default)s)")
     args = p.parse_args(argv)
-    print(f"episodes per row {args.episodes}, seed {args.seed}, noise {not args.no_noise}")
+    print(f"episodes per row {args.episodes}, seed {args.seed}, noise {not args.no_noise}, "
+          f"physics {args.physics}")
     print("| task | region | policy | episodes | hold time (s), mean +- 95% CI | ball out "
           "| taken |")
     print("|---|---|---|---|---|---|---|")
     t0 = time.perf_counter()
     for n, m, size in TASKS:
-        task = TaskConfig(n, m, size)
+        task = TaskConfig(n, m, size, args.physics)
         for name in POLICIES:
             s = evaluate(task, name, args.episodes, args.seed, noise=not args.no_noise)
             print(f"| {task.name} | {size:g} m | {name} | {s.episodes} | {s.mean_s:.2f} +- "

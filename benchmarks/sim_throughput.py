@@ -81,11 +81,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--games", type=int, default=64, help="games in the batched rows")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--skip-compile", action="store_true")
+    p.add_argument("--physics", default="v9", help="physics preset (default %(default)s)")
     args = p.parse_args(argv)
     import numba
 
     print(f"numba threads {numba.get_num_threads()}, {args.repeats} repeats x "
-          f"{args.seconds:g} s each, os.getloadavg() = {os.getloadavg()}")
+          f"{args.seconds:g} s each, physics {args.physics}, os.getloadavg() = {os.getloadavg()}")
     if not args.skip_compile:
         print(f"cold JIT compile (import + first step + first batched run): "
               f"{cold_compile_seconds():.1f} s")
@@ -99,7 +100,8 @@ def main(argv: list[str] | None = None) -> int:
     print("| mode | task | cycles per wall s | cycles per CPU s | CPU us per cycle |")
     print("|---|---|---|---|---|")
     for label, fn in modes:
-        for task in TASKS:
+        for base in TASKS:
+            task = TaskConfig(base.n_keepers, base.n_takers, base.region_size_m, args.physics)
             pairs = [fn(task) for _ in range(args.repeats)]
             mw, hw = mean_ci([w for w, _ in pairs])
             mc, hc = mean_ci([c for _, c in pairs])

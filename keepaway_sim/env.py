@@ -10,6 +10,7 @@ An episode that ends before any keeper decided is skipped (it cannot be learned 
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import numpy as np
@@ -34,8 +35,10 @@ class KeepawayParallelEnv(ParallelEnv):
 
     def __init__(self, task: TaskConfig | None = None, seed: int = 0, noise: bool = True,
                  params: ServerParams | None = None, max_cycles: int | None = None,
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, physics: str | None = None):
         self.task = task if task is not None else TaskConfig()
+        if physics is not None:  # a preset name overrides the task's (params.PHYSICS_PRESETS)
+            self.task = dataclasses.replace(self.task, physics=physics)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         if max_cycles is not None and max_cycles < 1:
@@ -128,6 +131,8 @@ class KeepawayParallelEnv(ParallelEnv):
 
 def parallel_env(task: TaskConfig | None = None, seed: int = 0, noise: bool = True,
                  params: ServerParams | None = None, max_cycles: int | None = None,
-                 render_mode: str | None = None) -> KeepawayParallelEnv:
-    """PettingZoo parallel env for a task (default 3v2 on 20 x 20)."""
-    return KeepawayParallelEnv(task, seed, noise, params, max_cycles, render_mode)
+                 render_mode: str | None = None,
+                 physics: str | None = None) -> KeepawayParallelEnv:
+    """PettingZoo parallel env for a task (default 3v2 on 20 x 20); physics: a preset name
+    ("v9", "server19") overriding task.physics."""
+    return KeepawayParallelEnv(task, seed, noise, params, max_cycles, render_mode, physics)

@@ -35,6 +35,8 @@ class TrainConfig:
     """NvM task name"""
     region_size_m: float = 20.0
     """side of the square region (m)"""
+    physics: str = "v9"
+    """simulator physics preset (keepaway_sim.params.PHYSICS_PRESETS: v9, server19)"""
     hours: float = 1.0
     """simulated hours to train (36,000 cycles each)"""
     seed: int = 0
@@ -72,7 +74,7 @@ class TrainResult:
 
 def make_task(cfg: TrainConfig):
     from keepaway_sim import TaskConfig
-    return TaskConfig.from_name(cfg.task, cfg.region_size_m)
+    return TaskConfig.from_name(cfg.task, cfg.region_size_m, cfg.physics)
 
 
 def keeper_seeds(seed: int, n: int) -> list[int]:

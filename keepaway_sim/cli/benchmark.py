@@ -19,6 +19,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="benchmark", description=__doc__.splitlines()[0])
     p.add_argument("--task", default="3v2", help="e.g. 3v2, 4v3, 5v4")
     p.add_argument("--region", type=float, default=20.0, help="region side in metres")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--policy", action="append", choices=sorted(POLICIES),
                    help="policy to evaluate (repeatable; default all)")
     p.add_argument("--episodes", type=int, default=1000, help="episodes per policy")
@@ -33,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     """Print the policy table (and optionally the batched throughput)."""
     args = build_parser().parse_args(argv)
     try:
-        task = TaskConfig.from_name(args.task, args.region)
+        task = TaskConfig.from_name(args.task, args.region, args.physics)
         if args.episodes < 2:
             raise ValueError(f"--episodes must be >= 2, got {args.episodes}")
     except ValueError as exc:
@@ -41,7 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     for name in args.policy or sorted(POLICIES):
         s = evaluate(task, name, args.episodes, args.seed, noise=not args.no_noise)
-        print(f"{task.name} {task.region_size_m:g}m {name:12s} {s.line()}")
+        print(f"{task.name} {task.region_size_m:g}m {task.physics} {name:12s} {s.line()}")
     if args.throughput_cycles > 0:
         games = BatchedGames(task, 64, seed=args.seed, noise=not args.no_noise)
         games.run("hand_coded", 10)

@@ -24,6 +24,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "(its /keepaway/field markers; --task/--policy/--seed are then unused)")
     p.add_argument("--task", default="3v2", help="N keepers 'v' M takers, e.g. 3v2, 4v3")
     p.add_argument("--region", type=float, default=20.0, help="region side in metres")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--policy", default="hand_coded", choices=sorted(POLICIES),
                    help="keeper policy")
     p.add_argument("--seed", type=int, default=0, help="game seed")
@@ -47,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.bag is not None:
         return render_bag(args)
     try:
-        task = TaskConfig.from_name(args.task, args.region)
+        task = TaskConfig.from_name(args.task, args.region, args.physics)
         check_counts(args)
         game = KeepawayGame(task, seed=args.seed, noise=not args.no_noise)
         policy = make_policy(args.policy, task, args.seed)

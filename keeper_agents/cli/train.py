@@ -36,6 +36,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--representation", "-r", default="cmac", help=f"one of {sorted(REGISTRY)}")
     p.add_argument("--task", default="3v2", help="NvM, e.g. 3v2 or 4v3")
     p.add_argument("--region-size", type=float, default=20.0, help="region side (m)")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--hours", type=float, default=1.0, help="simulated hours to train")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--param", "-p", action="append", default=[], metavar="KEY=VALUE",
@@ -68,7 +70,8 @@ def main(argv: list[str] | None = None) -> int:
                 raise ValueError(f"{args.params_file}: expected a mapping of parameters")
         params.update(parse_params(args.param))
         cfg = TrainConfig(representation=args.representation, task=args.task,
-                          region_size_m=args.region_size, hours=args.hours, seed=args.seed,
+                          region_size_m=args.region_size, physics=args.physics,
+                          hours=args.hours, seed=args.seed,
                           params=params, shared=args.shared, noise=not args.no_noise,
                           checkpoint_every_hours=args.checkpoint_every, init_from=args.init_from,
                           evaluate=args.evaluate, max_wall_s=60.0 * args.max_wall_minutes)

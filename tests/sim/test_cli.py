@@ -28,3 +28,16 @@ def test_benchmark_cli_prints_every_policy(capsys):
     for name in ("random", "always_hold", "hand_coded"):
         assert name in out
     assert benchmark.main(["--episodes", "1"]) == 2
+
+
+def test_benchmark_cli_physics_preset(capsys):
+    assert benchmark.main(["--episodes", "20", "--policy", "hand_coded",
+                           "--physics", "server19"]) == 0
+    assert "server19" in capsys.readouterr().out
+    assert benchmark.main(["--episodes", "20", "--physics", "server12"]) == 2
+    assert "unknown physics preset 'server12'; valid: server19, v9" in capsys.readouterr().err
+
+
+def test_render_cli_rejects_bad_physics(capsys):
+    assert render.main(["--physics", "v8", "--no-gif"]) == 2
+    assert "unknown physics preset" in capsys.readouterr().err

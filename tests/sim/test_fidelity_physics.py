@@ -183,3 +183,22 @@ def test_each_cycle_consumes_a_fixed_noise_count():
     assert L.cycle_noise_size(3, 2) == 2 + 3 * 5 + 3 + 2 * 5
     assert L.kick_noise_offset(3, 2) == 2 + 3 * 5 + 3
     assert math.isclose(ServerParams().kickable_distance, 1.085)
+
+
+def test_pettingzoo_env_takes_a_physics_preset():
+    from keepaway_sim import parallel_env
+
+    env = parallel_env(physics="server19", seed=1)
+    env.reset()
+    assert env.task.physics == "server19" and env.game.params == physics_preset("server19")
+    with pytest.raises(ValueError, match="unknown physics preset"):
+        parallel_env(physics="nope")
+
+
+def test_trainer_and_scenarios_carry_the_preset():
+    from keeper_agents.trainer import TrainConfig, make_task
+    from transfer_tools.experiments.config import LearnerSpec, _check_learner
+
+    assert make_task(TrainConfig(physics="server19")).physics == "server19"
+    with pytest.raises(ValueError, match="arms.target.physics: unknown physics preset"):
+        _check_learner(LearnerSpec("cmac", 1.0, physics="v10"), "arms.target")

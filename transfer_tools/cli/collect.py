@@ -25,6 +25,8 @@ def parser() -> argparse.ArgumentParser:
     who.add_argument("--policy", choices=sorted(POLICIES), help="benchmark policy instead")
     p.add_argument("--task", default=None, help="NvM task (default: the checkpoint's, or 3v2)")
     p.add_argument("--region-size", type=float, default=20.0, help="region side (m)")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--tuples", type=int, default=1000, help="experience tuples to record")
     p.add_argument("--agent", action="append", help="record only these agents (keeper_0, ...)")
     p.add_argument("--learn", action="store_true", help="keep learning while collecting")
@@ -43,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.tuples < 1:
             raise ValueError(f"--tuples must be >= 1, got {args.tuples}")
         if args.policy:
-            task = TaskConfig.from_name(args.task or "3v2", args.region_size)
+            task = TaskConfig.from_name(args.task or "3v2", args.region_size, args.physics)
             reps = [FixedPolicy(task, args.policy, args.seed)]
         else:
             reps = [load_representation(path) for path in args.checkpoint]
@@ -51,6 +53,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.task and args.task != task.name:
                 raise ValueError(f"{args.checkpoint[0]}: checkpoint is for {task.name}, "
                                  f"not {args.task}")
+            task = TaskConfig(task.n_keepers, task.n_takers, task.region_size_m, args.physics)
             for r in reps:
                 r.explore = args.explore
         result = play(task, reps, seed=args.seed, tuples=args.tuples, learning=args.learn,

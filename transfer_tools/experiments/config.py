@@ -39,6 +39,8 @@ class LearnerSpec:
     """NvM task name"""
     region_size_m: float = 20.0
     """side of the square region (m)"""
+    physics: str = "v9"
+    """simulator physics preset (keepaway_sim.params.PHYSICS_PRESETS: v9, server19)"""
     params: dict = field(default_factory=dict)
     """representation parameters (unknown keys are rejected)"""
     shared: bool = False
@@ -144,6 +146,11 @@ def _check_learner(spec: LearnerSpec, where: str, source: bool = False) -> None:
     from keeper_agents.representations import REGISTRY
     from keeper_agents.representations.base import resolve_params
     from keepaway_sim import TaskConfig
+    from keepaway_sim.params import check_physics_name
+    try:
+        check_physics_name(spec.physics)
+    except ValueError as e:
+        raise ValueError(f"{where}.physics: {e}") from None
     if source and spec.representation in fixed_policies():
         if spec.hours != 0 or spec.params:
             raise ValueError(f"{where}.hours: a fixed policy source ({spec.representation}) "

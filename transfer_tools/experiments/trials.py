@@ -53,13 +53,14 @@ class TrialResult:
 
 def _task(spec: LearnerSpec):
     from keepaway_sim import TaskConfig
-    return TaskConfig.from_name(spec.task, spec.region_size_m)
+    return TaskConfig.from_name(spec.task, spec.region_size_m, spec.physics)
 
 
 def _train(spec: LearnerSpec, seed: int, representations=None):
     from keeper_agents.trainer import TrainConfig, train
     cfg = TrainConfig(representation=spec.representation, task=spec.task,
-                      region_size_m=spec.region_size_m, hours=spec.hours, seed=seed,
+                      region_size_m=spec.region_size_m, physics=spec.physics,
+                      hours=spec.hours, seed=seed,
                       params=dict(spec.params), shared=spec.shared, noise=spec.noise)
     return train(cfg, None, progress=False, representations=representations)
 
