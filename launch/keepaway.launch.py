@@ -35,7 +35,7 @@ FLAGS = [  # (launch argument, bringup flag when true, flag when false, default,
 RECORD = ("record", "false", "record the run (bag in <out>, or at bag:=PATH)")
 BAG = ("bag", "", "where the recorder writes (default: bringup's, in the run directory)")
 PARAMS_FILE = ("params_file", "", "ROS parameters file (YAML) given to every node")
-SIGTERM_TIMEOUT_S = "20"  # after SIGINT, time to save checkpoints / close the bag before SIGTERM
+SIGTERM_TIMEOUT_S = "60"  # after SIGINT: time to save checkpoints, close the bag (loaded machine)
 
 # bringup's Child.module -> the package's executable running it
 EXECUTABLES = {

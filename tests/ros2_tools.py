@@ -139,8 +139,9 @@ class Ros2:
 
 def stop(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: float = 60,
          group: bool = True) -> int:
-    """Send sig (to the process group, as Ctrl-C does, unless group=False), wait; SIGKILL the
-    group after timeout_s. The exit code (negative: killed by that signal)."""
+    """Send sig to the process group as Ctrl-C does (then SIGKILL what of the group is left after
+    timeout_s), or with group=False to the process alone (the rest of its group is left
+    alone: they may still be ending). The exit code (negative: killed by that signal)."""
     if proc.poll() is None:
         try:
             if group:
@@ -152,9 +153,10 @@ def stop(proc: subprocess.Popen, sig: int = signal.SIGINT, timeout_s: float = 60
         try:
             proc.wait(timeout_s)
         except subprocess.TimeoutExpired:
-            kill_group(proc.pid)
+            kill_group(proc.pid) if group else proc.kill()
             proc.wait()
-    kill_group(proc.pid)  # anything of its group that outlived it
+    if group:
+        kill_group(proc.pid)  # anything of its group that outlived it
     return proc.returncode
 
 
