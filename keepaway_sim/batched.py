@@ -279,7 +279,8 @@ class BatchedGames:
 
 def run_episodes(task: TaskConfig, policy: str, n_episodes: int, seed: int = 0,
                  noise: bool = True, n_games: int = 16, params: ServerParams | None = None,
-                 parallel: bool = True) -> EpisodeRecords:
+                 parallel: bool = True,
+                 behaviour: KeepawayParams | None = None) -> EpisodeRecords:
     """n_episodes complete episodes of a benchmark policy: the first ceil(N/B) of each game.
 
     Ordered by (episode index within its game, game) and cut to n_episodes, so the sample does
@@ -288,7 +289,8 @@ def run_episodes(task: TaskConfig, policy: str, n_episodes: int, seed: int = 0,
     if not isinstance(n_episodes, (int, np.integer)) or n_episodes < 1:
         raise ValueError(f"n_episodes must be an integer >= 1, got {n_episodes!r}")
     n_games = max(1, min(int(n_games), int(n_episodes)))
-    games = BatchedGames(task, n_games, params=params, seed=seed, noise=noise, parallel=parallel)
+    games = BatchedGames(task, n_games, params=params, seed=seed, noise=noise, parallel=parallel,
+                         behaviour=behaviour)
     per = -(-int(n_episodes) // n_games)
     lens: list[list[int]] = [[] for _ in range(n_games)]
     reasons: list[list[int]] = [[] for _ in range(n_games)]
