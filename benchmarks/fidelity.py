@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from keepaway_sim import KeepawayParams, TaskConfig, run_episodes
+from keepaway_sim import KeepawayParams, ServerParams, TaskConfig, run_episodes
 from keepaway_sim import layout as L
 from keepaway_sim.params import physics_preset
 
@@ -84,6 +84,18 @@ ABLATIONS = [
     Switch("collisions", "no collisions", server={"collisions": False}),
     Switch("keepaway referee", "simplified referee (reset on no taker, same-cycle turnover, "
            "3-corner rotation)", keepaway={"server_referee": False}),
+    Switch("perception: quantisation", "see timing and UT prediction, unquantised",
+           keepaway={"perception": "exact"}),
+    Switch("perception (world models)", "every player acts on the true state",
+           keepaway={"perception": "full"}),
+    Switch("UT pass (kickTo)", "simplified pass kick", keepaway={"ut_pass": False}),
+    Switch("UT holdBall", "simplified hold", keepaway={"ut_hold": False}),
+    Switch("UT moveToPos (7 deg, negative dashes)", "simplified movement",
+           keepaway={"ut_move": False}),
+    Switch("UT interception", "steady-speed interception", keepaway={"ut_intercept": False}),
+    Switch("UT pass follow-through", "simplified follow-through",
+           keepaway={"ut_follow_through": False}),
+    Switch("UT takers (marking)", "simplified marking", keepaway={"ut_takers": False}),
 ]
 
 
@@ -165,7 +177,12 @@ def ablation_table(episodes: int, seed: int, full: dict[str, Stats]) -> list[str
              "|---|---|" + "---|" * len(pols),
              "| (none: server19 as above) | | " + " | ".join(
                  f"{full[p].mean:.2f}, {full[p].out_pct:.1f} %" for p in pols) + " |"]
+    names = {f.name for f in dataclasses.fields(ServerParams)} | {
+        f.name for f in dataclasses.fields(KeepawayParams)}
     for sw in ABLATIONS:
+        if not set(sw.server) | set(sw.keepaway) <= names:
+            lines.append(f"| {sw.name} | (switch not in this build) |" + " |" * len(pols))
+            continue
         cells = []
         for p in pols:
             s = measure(task, p, episodes, seed, sw)
