@@ -5,6 +5,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from keepaway_sim.validation import check_number
+
 _NAME = re.compile(r"^(\d+)v(\d+)$")
 
 
@@ -13,24 +15,20 @@ class TaskConfig:
     """N keepers vs M takers on a region_size_m x region_size_m square centred on the origin."""
 
     n_keepers: int = 3
-    """Keepers N (>= 2: a pass needs a teammate)."""
+    """Keepers N (2..11: a pass needs a teammate; a team has at most 11 players)."""
     n_takers: int = 2
-    """Takers M (>= 1)."""
+    """Takers M (1..11)."""
     region_size_m: float = 20.0
     """Side of the square region in metres (the framework's default is 20 m for any team size)."""
 
     def __post_init__(self) -> None:
-        if not isinstance(self.n_keepers, int) or self.n_keepers < 2:
-            raise ValueError(f"n_keepers must be an integer >= 2, got {self.n_keepers!r}")
-        if not isinstance(self.n_takers, int) or self.n_takers < 1:
-            raise ValueError(f"n_takers must be an integer >= 1, got {self.n_takers!r}")
-        size = float(self.region_size_m)
-        if not size > 0.0 or size != size or size == float("inf"):
-            raise ValueError(f"region_size_m must be a positive finite number, got "
-                             f"{self.region_size_m!r}")
-        if size < 8.0:
-            raise ValueError(f"region_size_m must be >= 8 m (reset places the ball 4 m in from a "
-                             f"corner), got {self.region_size_m!r}")
+        check_number(self.n_keepers, "n_keepers", "[2, 11]", integer=True)
+        check_number(self.n_takers, "n_takers", "[1, 11]", integer=True)
+        if not isinstance(self.n_keepers, int) or not isinstance(self.n_takers, int):
+            object.__setattr__(self, "n_keepers", int(self.n_keepers))
+            object.__setattr__(self, "n_takers", int(self.n_takers))
+        # reset places the ball 4 m in from a corner; the region must fit in the 105 x 68 field
+        size = check_number(self.region_size_m, "region_size_m", "[8, 68]")
         object.__setattr__(self, "region_size_m", size)
 
     @classmethod
@@ -39,7 +37,10 @@ class TaskConfig:
         match = _NAME.match(str(name).strip())
         if match is None:
             raise ValueError(f"task name must look like '3v2' (keepers 'v' takers), got {name!r}")
-        return cls(int(match.group(1)), int(match.group(2)), region_size_m)
+        try:
+            return cls(int(match.group(1)), int(match.group(2)), region_size_m)
+        except ValueError as e:
+            raise ValueError(f"task {name!r}: {e}") from None
 
     @property
     def name(self) -> str:

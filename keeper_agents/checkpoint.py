@@ -1,8 +1,10 @@
 """Versioned, pickle-free checkpoint files: one npz holding the arrays and a JSON header.
 
 The header (array `__meta__`, UTF-8 JSON) carries the format name, version, representation name,
-its parameters, the task, free-form JSON state and a SHA-256 digest of every array, so a file
-that is truncated, altered or from another version is rejected with a `CheckpointError`.
+its parameters, the task, free-form JSON state and a SHA-256 digest of every array and of the
+rest of the header, so a file that is truncated, altered (weights, or the header: relabelled to
+another representation or task) or from another version is rejected with a `CheckpointError`.
+Version 2 put the header inside the digest; version 1 files (header outside) are refused.
 """
 
 from __future__ import annotations
@@ -17,8 +19,10 @@ from typing import Any
 
 import numpy as np
 
+from keepaway_sim.outputs import atomic_write_bytes
+
 FORMAT = "keepaway-representation"
-VERSION = 1
+VERSION = 2
 _META = "__meta__"
 
 
@@ -26,7 +30,8 @@ class CheckpointError(ValueError):
     """A checkpoint file that cannot be used (unreadable, corrupted, wrong format or version)."""
 
 
-def _digest(arrays: dict[str, np.ndarray]) -> str:
+def _digest(arrays: dict[str, np.ndarray], header: dict[str, Any] | None = None) -> str:
+    """SHA-256 over every array (name, dtype, shape, bytes) and the header without its digest."""
     h = hashlib.sha256()
     for key in sorted(arrays):
         a = np.ascontiguousarray(arrays[key])
@@ -34,6 +39,8 @@ def _digest(arrays: dict[str, np.ndarray]) -> str:
         h.update(str(a.dtype).encode())
         h.update(str(a.shape).encode())
         h.update(a.tobytes())
+    rest = {k: v for k, v in (header or {}).items() if k != "digest"}
+    h.update(json.dumps(rest, sort_keys=True, allow_nan=False).encode())
     return h.hexdigest()
 
 
@@ -42,16 +49,13 @@ def write_checkpoint(path: str | os.PathLike, header: dict[str, Any],
     """Write `arrays` and the JSON `header` atomically to `path` (npz, compressed)."""
     if _META in arrays:
         raise ValueError(f"array name {_META!r} is reserved")
-    meta = {"format": FORMAT, "version": VERSION, **header, "digest": _digest(arrays)}
-    blob = np.frombuffer(json.dumps(meta, sort_keys=True).encode(), dtype=np.uint8)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    meta = {"format": FORMAT, "version": VERSION, **header}
+    meta["digest"] = _digest(arrays, meta)
+    blob = np.frombuffer(json.dumps(meta, sort_keys=True, allow_nan=False).encode(),
+                         dtype=np.uint8)
     buf = io.BytesIO()
     np.savez_compressed(buf, **{_META: blob}, **arrays)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(buf.getvalue())
-    os.replace(tmp, path)
-    return path
+    return atomic_write_bytes(path, buf.getvalue())
 
 
 def read_checkpoint(path: str | os.PathLike) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
@@ -70,11 +74,19 @@ def read_checkpoint(path: str | os.PathLike) -> tuple[dict[str, Any], dict[str, 
         meta = json.loads(arrays.pop(_META).tobytes().decode())
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
         raise CheckpointError(f"{path}: corrupted checkpoint header ({e})") from e
+    if not isinstance(meta, dict):
+        raise CheckpointError(f"{path}: checkpoint header is a JSON {type(meta).__name__}, "
+                              f"expected an object")
     if meta.get("format") != FORMAT:
         raise CheckpointError(f"{path}: format {meta.get('format')!r} is not {FORMAT!r}")
     if meta.get("version") != VERSION:
         raise CheckpointError(f"{path}: checkpoint version {meta.get('version')!r} is not "
                               f"supported (this build reads version {VERSION})")
-    if meta.get("digest") != _digest(arrays):
-        raise CheckpointError(f"{path}: corrupted checkpoint (array digest mismatch)")
+    try:
+        digest = _digest(arrays, meta)
+    except ValueError as e:  # NaN/Infinity in the header: never written by write_checkpoint
+        raise CheckpointError(f"{path}: corrupted checkpoint header ({e})") from e
+    if meta.get("digest") != digest:
+        raise CheckpointError(f"{path}: corrupted or altered checkpoint (digest mismatch: the "
+                              f"arrays or the header changed after it was written)")
     return meta, arrays

@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import json
+import os
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,6 +21,8 @@ from keeper_agents.representations import load_representation, make_representati
 from keeper_agents.representations.base import Representation, resolve_params
 from keeper_agents.representations.registry import representation_class
 from keeper_agents.smdp_keeper import SmdpKeeper
+from keepaway_sim.outputs import atomic_write_text
+from keepaway_sim.validation import check_number
 
 CYCLES_PER_HOUR = 36_000  # 100 ms cycles
 CURVE_HEADER = ("sim_hours", "episode", "hold_time_s", "wall_s")
@@ -71,7 +74,12 @@ class TrainResult:
 
 
 def make_task(cfg: TrainConfig):
+    """The config's TaskConfig, after checking its numbers (ValueError names the field)."""
     from keepaway_sim import TaskConfig
+    for name, within, integer in (("hours", "[0, 100000]", False), ("seed", "[0, 2**32)", True),
+                                  ("checkpoint_every_hours", "[0, 100000]", False),
+                                  ("max_wall_s", "[0, 1e8]", False)):
+        check_number(getattr(cfg, name), name, within, integer)
     return TaskConfig.from_name(cfg.task, cfg.region_size_m)
 
 
@@ -102,12 +110,15 @@ def save_checkpoints(reps: list[Representation], out_dir: Path, shared: bool) ->
 
 
 class CurveWriter:
-    """Appends learning-curve rows to a CSV file (flushed every episode)."""
+    """Appends learning-curve rows to a CSV file (flushed every episode) under a temporary name
+    beside it, renamed over `path` at close (also after an error: the rows are a record)."""
 
     def __init__(self, path: Path):
         path.parent.mkdir(parents=True, exist_ok=True)
         self._t0 = time.perf_counter()
-        self._f = path.open("w", newline="")
+        self._path = path
+        self._tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        self._f = self._tmp.open("w", newline="")
         self._w = csv.writer(self._f)
         self._w.writerow(CURVE_HEADER)
 
@@ -117,6 +128,7 @@ class CurveWriter:
 
     def close(self) -> None:
         self._f.close()
+        os.replace(self._tmp, self._path)
 
 
 def run_game(task, seed: int, noise: bool, hours: float,
@@ -197,7 +209,7 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
         resolved = resolved_config(cfg) if not cfg.init_from else {
             **dataclasses.asdict(cfg), "representation": reps[0].name,
             "params": dataclasses.asdict(reps[0].params)}  # what the checkpoints hold
-        (out / "config.json").write_text(json.dumps(resolved, indent=2) + "\n")
+        atomic_write_text(out / "config.json", json.dumps(resolved, indent=2) + "\n")
         writer = CurveWriter(out / "curve.csv")
     bar = _Progress(cfg.hours, f"{cfg.representation} {cfg.task} seed {cfg.seed}", progress)
     next_ckpt = [cfg.checkpoint_every_hours or np.inf]

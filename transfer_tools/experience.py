@@ -118,8 +118,14 @@ def from_messages(messages: Iterable[Any], source: str = "messages") -> Experien
     state = np.full((len(rows), n_vars), np.nan)
     q = np.full((len(rows), n_act), np.nan)
     stamps = np.empty(len(rows), dtype=np.int64)
+    bad: list[str] = []
     for i, msg in enumerate(rows):
         s, qv = _get(msg, "state"), _get(msg, "q_values")
+        problem = _tuple_problem(msg, s, qv, n_act)
+        if problem:
+            bad.append(f"tuple {i} ({_get(msg, 'agent')}, episode {_get(msg, 'episode')}) "
+                       f"{problem}")
+            continue
         if len(s):
             if len(s) != n_vars:
                 raise TransferError(f"{source}: tuple {i} has {len(s)} state variables, task "
@@ -132,6 +138,9 @@ def from_messages(messages: Iterable[Any], source: str = "messages") -> Experien
             q[i] = qv
         stamp = _get(msg, "stamp")
         stamps[i] = int(_get(stamp, "sec")) * 1_000_000_000 + int(_get(stamp, "nanosec"))
+    if bad:
+        raise TransferError(f"{source}: {len(bad)} of {len(rows)} experience tuples are invalid "
+                            f"(none used); first: {bad[0]}")
     col = lambda name, dtype: np.array([_get(r, name) for r in rows], dtype=dtype)  # noqa: E731
     return ExperienceTable(
         agent=col("agent", str), episode=col("episode", np.int64),
@@ -140,6 +149,25 @@ def from_messages(messages: Iterable[Any], source: str = "messages") -> Experien
         terminal=col("terminal", bool), q_values=q, q_chosen=col("q_chosen", np.float64),
         task=task_name(n, m), num_keepers=n, num_takers=m, region_size_m=size,
         representation=col("representation", str))
+
+
+def _tuple_problem(msg: Any, state, q_values, n_actions: int) -> str:
+    """What makes a recorded tuple unusable (non-finite numbers, an action out of range), or ""."""
+    terminal = bool(_get(msg, "terminal"))
+    action, reward = int(_get(msg, "action")), int(_get(msg, "reward"))
+    if not terminal and not 0 <= action < n_actions:
+        return f"has action {action}, valid 0..{n_actions - 1}"
+    if not terminal and not len(state):
+        return "is a decision without a state"
+    if len(state) and not np.isfinite(np.asarray(state, dtype=np.float64)).all():
+        return "has a NaN or infinite state variable"
+    if len(q_values) and not np.isfinite(np.asarray(q_values, dtype=np.float64)).all():
+        return "has a NaN or infinite Q-value"
+    if np.isinf(float(_get(msg, "q_chosen"))):
+        return "has an infinite q_chosen"
+    if reward < 0:
+        return f"has a negative reward {reward}"
+    return ""
 
 
 def _floats(row: np.ndarray) -> list[float]:

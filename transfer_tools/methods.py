@@ -6,7 +6,7 @@ are the method's dataclass, a mapping of its fields (unknown keys rejected), or 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, Callable, ClassVar
 
 import numpy as np
 
@@ -25,6 +25,8 @@ from transfer_tools.value_to_value import ValueToValueParams, value_to_value
 @dataclass(frozen=True)
 class ComplexifyParams:
     """Complexification from a source checkpoint (Algorithm 1)."""
+
+    CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {"rule": ("average", "q")}
 
     rule: str = "average"  # average: mean of the source weights W; q: the source's Q(s, a)
     prefill: bool = True  # with experience: fill the weights of its recorded states now

@@ -9,6 +9,7 @@ from typing import Any, Callable
 from keeper_agents.representations import load_representation, make_representation
 from keepaway_sim import TaskConfig
 from transfer_tools.experience import ExperienceTable
+from keepaway_sim.validation import check_number
 from transfer_tools.methods import get_method
 
 
@@ -36,9 +37,27 @@ class TransferSpec:
     """seed of the target"""
 
 
+def check_spec(spec: TransferSpec) -> None:
+    """ValueError naming the option (--method, --target, --target-params, --params, --seed) that
+    is wrong, before any tuple is read."""
+    from keeper_agents.representations.base import resolve_params
+    from keeper_agents.representations.registry import representation_class
+    method = get_method(spec.method)
+    resolve_params(representation_class(spec.target).Params, spec.target_params,
+                   "--target-params")
+    params = dict(spec.params)
+    if spec.mapping:
+        params["mapping"] = spec.mapping
+    resolve_params(method.params, params, "--params")
+    check_number(spec.seed, "--seed", "[0, 2**32)", integer=True)
+    if spec.region_size_m:
+        check_number(spec.region_size_m, "--region-size", "[8, 68]")
+
+
 def run_transfer(spec: TransferSpec, exp: ExperienceTable | None, origin: str,
                  say: Callable[[str], Any] = print, progress=None):
     """Check the source against the experience from `origin`, build the target, run the method."""
+    check_spec(spec)
     method = get_method(spec.method)
     if exp is None and method.needs_experience:
         raise ValueError(f"method {method.name} needs --bag")

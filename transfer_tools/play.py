@@ -102,6 +102,10 @@ def play(task: TaskConfig, representations: list[Representation], seed: int = 0,
     n = task.n_keepers
     if len(representations) not in (1, n):
         raise ValueError(f"need 1 or {n} representations, got {len(representations)}")
+    agents = [f"keeper_{k}" for k in range(n)]
+    unknown = sorted(set(record_agents or ()) - set(agents))
+    if record and unknown:  # nothing would ever be recorded: the loop would not end
+        raise ValueError(f"no such agent(s) {unknown} in {task.name}; valid: {agents}")
     game = KeepawayGame(task, seed=seed, noise=noise)
     recorder = _Recorder(task) if record else None
     keepers = []

@@ -8,6 +8,7 @@ reported is its action agreement on held-out decisions.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -22,6 +23,11 @@ from transfer_tools.value_to_policy import action_examples, evolve_to_match
 @dataclass(frozen=True)
 class PolicyToPolicyParams:
     """Imitation of a recorded policy."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"generations": "[1, 1000000]", "factor": "[0, 1]",
+                                        "passes": "[1, 100000]", "holdout": "[0, 1)",
+                                        "seed": "[0, 2**63]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     generations: int = 100  # offline generations for a neat target
     factor: float = 0.9  # non-chosen action factor for a value-learning target

@@ -7,6 +7,7 @@ every action not chosen. The target trains offline on those values, then learns 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -19,6 +20,10 @@ from transfer_tools.value_fit import ValueExamples, examples_from_q, fit_value
 @dataclass(frozen=True)
 class PolicyToValueParams:
     """Offline training of Algorithm 2c."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"factor": "[0, 1]", "passes": "[1, 100000]",
+                                        "holdout": "[0, 1)", "seed": "[0, 2**63]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     factor: float = 0.9  # target of a non-chosen action = factor x the chosen action's return
     passes: int = 5  # passes over the tuples

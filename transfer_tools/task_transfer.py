@@ -9,6 +9,7 @@ The same function transfers task and representation at once (e.g. 3v2 `cmac` -> 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -23,6 +24,11 @@ from transfer_tools.value_fit import ValueExamples, fit_value
 @dataclass(frozen=True)
 class TaskTransferParams:
     """Mapping and offline training of Algorithm 2d."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"passes": "[1, 100000]", "factor": "[0, 1]",
+                                        "holdout": "[0, 1)", "seed": "[0, 2**63]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
+    CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {"values": ("auto", "q", "returns")}
 
     mapping: str | None = None  # mapping file or bundled name; None = <source>_to_<target>
     passes: int = 5  # passes over the mapped tuples (the paper: 5)

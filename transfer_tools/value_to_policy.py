@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -21,6 +22,10 @@ from transfer_tools.value_fit import split_rows
 @dataclass(frozen=True)
 class ValueToPolicyParams:
     """Offline evolution of Algorithm 2b."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"generations": "[1, 1000000]", "holdout": "[0, 1)",
+                                        "seed": "[0, 2**63]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     generations: int = 100  # offline generations (the paper: 100, population 100)
     holdout: float = 0.1  # fraction of tuples held out to measure action agreement

@@ -7,6 +7,7 @@ with its own supervised update, then goes on learning on-line.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -19,6 +20,10 @@ from transfer_tools.value_fit import examples_from_q, fit_value
 @dataclass(frozen=True)
 class ValueToValueParams:
     """Offline training of Algorithm 2a."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"passes": "[1, 100000]", "holdout": "[0, 1)",
+                                        "seed": "[0, 2**63]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     passes: int = 5  # passes over the recorded tuples
     all_actions: bool = True  # train Q(s, a) for every action with a recorded Q-value

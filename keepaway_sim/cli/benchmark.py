@@ -5,26 +5,28 @@ Prints mean hold time (95% CI) and end shares per policy, and simulated cycles p
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 
 from keepaway_sim.batched import BatchedGames
+from keepaway_sim.cli.args import SEED, Parser, task_name, fail, number
 from keepaway_sim.evaluation import evaluate
 from keepaway_sim.policies import POLICIES
 from keepaway_sim.task import TaskConfig
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="benchmark", description=__doc__.splitlines()[0])
-    p.add_argument("--task", default="3v2", help="e.g. 3v2, 4v3, 5v4")
-    p.add_argument("--region", type=float, default=20.0, help="region side in metres")
+def build_parser() -> Parser:
+    p = Parser(prog="sim_benchmark", description=__doc__.splitlines()[0])
+    p.add_argument("--task", type=task_name, default="3v2", help="e.g. 3v2, 4v3, 5v4")
+    p.add_argument("--region", type=number("[8, 68]"), default=20.0,
+                   help="region side in metres")
     p.add_argument("--policy", action="append", choices=sorted(POLICIES),
                    help="policy to evaluate (repeatable; default all)")
-    p.add_argument("--episodes", type=int, default=1000, help="episodes per policy")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--episodes", type=number("[2, 1e8]", integer=True), default=1000,
+                   help="episodes per policy")
+    p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--no-noise", action="store_true")
-    p.add_argument("--throughput-cycles", type=int, default=0,
+    p.add_argument("--throughput-cycles", type=number("[0, 1e9]", integer=True), default=0,
                    help="also time this many batched cycles per game (64 games)")
     return p
 
@@ -34,11 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         task = TaskConfig.from_name(args.task, args.region)
-        if args.episodes < 2:
-            raise ValueError(f"--episodes must be >= 2, got {args.episodes}")
     except ValueError as exc:
-        print(f"benchmark: error: {exc}", file=sys.stderr)
-        return 2
+        return fail("sim_benchmark", f"--task: {exc}")
     for name in args.policy or sorted(POLICIES):
         s = evaluate(task, name, args.episodes, args.seed, noise=not args.no_noise)
         print(f"{task.name} {task.region_size_m:g}m {name:12s} {s.line()}")

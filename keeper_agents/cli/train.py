@@ -16,7 +16,10 @@ import yaml
 
 from keeper_agents.checkpoint import CheckpointError
 from keeper_agents.representations import REGISTRY
-from keeper_agents.trainer import TrainConfig, resolved_config, train
+from keeper_agents.trainer import TrainConfig, make_task, resolved_config, train
+from keepaway_sim.cli.args import (SEED, Parser, add_force, existing_dir, existing_file, fail,
+                                   number, task_name)
+from keepaway_sim.outputs import check_output_dir
 
 
 def parse_params(items: list[str]) -> dict:
@@ -31,25 +34,31 @@ def parse_params(items: list[str]) -> dict:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="train", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(prog="train", description=__doc__,
+               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--representation", "-r", default="cmac", help=f"one of {sorted(REGISTRY)}")
-    p.add_argument("--task", default="3v2", help="NvM, e.g. 3v2 or 4v3")
-    p.add_argument("--region-size", type=float, default=20.0, help="region side (m)")
-    p.add_argument("--hours", type=float, default=1.0, help="simulated hours to train")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--task", type=task_name, default="3v2", help="NvM, e.g. 3v2 or 4v3")
+    p.add_argument("--region-size", type=number("[8, 68]"), default=20.0,
+                   help="region side (m)")
+    p.add_argument("--hours", type=number("(0, 100000]"), default=1.0,
+                   help="simulated hours to train")
+    p.add_argument("--seed", type=SEED, default=0)
     p.add_argument("--param", "-p", action="append", default=[], metavar="KEY=VALUE",
                    help="representation parameter (repeatable), e.g. alpha=0.1")
-    p.add_argument("--params-file", help="YAML/JSON mapping of representation parameters")
+    p.add_argument("--params-file", type=existing_file,
+                   help="YAML/JSON mapping of representation parameters")
     p.add_argument("--shared", action="store_true", help="one learner shared by all keepers")
     p.add_argument("--no-noise", action="store_true", help="noise-free simulator")
-    p.add_argument("--checkpoint-every", type=float, default=0.0, metavar="HOURS")
-    p.add_argument("--init-from", help="directory of checkpoints to start from")
+    p.add_argument("--checkpoint-every", type=number("[0, 100000]"), default=0.0,
+                   metavar="HOURS", help="also checkpoint every HOURS simulated hours")
+    p.add_argument("--init-from", type=existing_dir, help="directory of checkpoints to start from")
     p.add_argument("--evaluate", action="store_true",
                    help="play without learning or exploring (e.g. with --init-from)")
-    p.add_argument("--max-wall-minutes", type=float, default=0.0,
+    p.add_argument("--max-wall-minutes", type=number("[0, 1e6]"), default=0.0,
                    help="stop at the first episode end after this wall time (0: no limit)")
-    p.add_argument("--out", "-o", default="runs/train", help="output directory")
+    p.add_argument("--out", "-o", default="runs/train",
+                   help="output directory (new or empty unless --force)")
+    add_force(p)
     p.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
     return p
 
@@ -63,9 +72,16 @@ def main(argv: list[str] | None = None) -> int:
     try:
         params = {}
         if args.params_file:
-            params = yaml.safe_load(Path(args.params_file).read_text()) or {}
+            try:
+                params = yaml.safe_load(Path(args.params_file).read_text()) or {}
+            except yaml.YAMLError as e:
+                raise ValueError(f"--params-file {args.params_file}: not valid YAML "
+                                 f"({str(e).splitlines()[0]})") from None
+            except UnicodeDecodeError:
+                raise ValueError(f"--params-file {args.params_file}: not a text file") from None
             if not isinstance(params, dict):
-                raise ValueError(f"{args.params_file}: expected a mapping of parameters")
+                raise ValueError(f"--params-file {args.params_file}: expected a mapping of "
+                                 f"parameters, got {type(params).__name__}")
         params.update(parse_params(args.param))
         cfg = TrainConfig(representation=args.representation, task=args.task,
                           region_size_m=args.region_size, hours=args.hours, seed=args.seed,
@@ -74,10 +90,11 @@ def main(argv: list[str] | None = None) -> int:
                           evaluate=args.evaluate, max_wall_s=60.0 * args.max_wall_minutes)
         if not cfg.init_from:
             resolved_config(cfg)  # validate name and parameters before starting
+        make_task(cfg)
+        check_output_dir(args.out, [args.init_from, args.params_file], args.force)
         result = train(cfg, args.out, progress=not args.quiet)
     except (ValueError, TypeError, OSError, CheckpointError) as e:
-        print(f"train: error: {e}", file=sys.stderr)
-        return 2
+        return fail("train", e)
     summary = {"episodes": int(len(result.hold_time_s)), "sim_hours": result.total_cycles / 36000,
                "final_hold_s": float(result.hold_time_s[-200:].mean())
                if len(result.hold_time_s) else None,

@@ -8,6 +8,7 @@ over the active tiles, lambda = 0, epsilon = 0.01, replacing traces, gamma = 1.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -17,6 +18,11 @@ from keeper_agents.representations.tiled import TileCodedRepresentation
 @dataclass(frozen=True)
 class CmacParams:
     """Independent-tiling CMAC parameters (published Keepaway defaults)."""
+
+    LIMITS: ClassVar[dict[str, str]] = {
+        "n_tilings": "[1, 1024]", "tile_widths": "(0, inf)", "table_size": "[64, 2**27]",
+        "alpha": "(0, 1]", "lambda_": "[0, 1)", "epsilon": "[0, 1]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     n_tilings: int = 32
     """tilings per state variable, each offset by width / n_tilings"""

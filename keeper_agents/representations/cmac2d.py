@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -18,6 +19,11 @@ from keeper_agents.representations.tiled import TileCodedRepresentation
 @dataclass(frozen=True)
 class Cmac2dParams:
     """Conjunctive (pairwise) CMAC parameters; Sarsa values as in `cmac`."""
+
+    LIMITS: ClassVar[dict[str, str]] = {
+        "n_tilings": "[1, 1024]", "tile_widths": "(0, inf)", "table_size": "[64, 2**27]",
+        "alpha": "(0, 1]", "lambda_": "[0, 1)", "epsilon": "[0, 1]", "pairs": "[0, 1024)"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     n_tilings: int = 32
     """tilings per pair of variables"""

@@ -15,7 +15,7 @@ import random
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, ClassVar
 
 import neat
 import numpy as np
@@ -31,6 +31,17 @@ PolicyFn = Callable[[np.ndarray], np.ndarray]
 @dataclass(frozen=True)
 class NeatParams:
     """NEAT parameters; population 100 as in the paper, the rest neat-python's usual values."""
+
+    LIMITS: ClassVar[dict[str, str]] = {
+        "pop_size": "[2, 100000]", "episodes_per_genome": "[1, 10000]", "num_hidden": "[0, 1000]",
+        "conn_add_prob": "[0, 1]", "node_add_prob": "[0, 1]", "weight_mutate_power": "[0, 100]",
+        "compatibility_threshold": "(0, 1e6]", "elitism": "[0, 100000]",
+        "survival_threshold": "(0, 1]", "max_stagnation": "[1, 1000000]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
+    CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {
+        "activation": ("sigmoid", "tanh", "sin", "gauss", "relu", "elu", "lelu", "selu",
+                       "softplus", "identity", "clamped", "inv", "log", "exp", "abs", "hat",
+                       "square", "cube")}
 
     pop_size: int = 100
     """genomes per generation"""

@@ -10,7 +10,7 @@ network this small (tests check it against torch autograd). Seeded and determini
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import torch
@@ -30,6 +30,12 @@ _NP_ACT = {
 @dataclass(frozen=True)
 class NnParams:
     """Neural-network Sarsa parameters (sizes as in the paper's example: 20 hidden units)."""
+
+    LIMITS: ClassVar[dict[str, str]] = {
+        "hidden": "[1, 4096]", "learning_rate": "(0, 1]", "q_scale": "(0, 1e6]",
+        "epsilon": "[0, 1]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
+    CHOICES: ClassVar[dict[str, tuple[str, ...]]] = {"activation": ("tanh", "sigmoid", "relu")}
 
     hidden: tuple[int, ...] = (20,)
     """hidden layer sizes"""

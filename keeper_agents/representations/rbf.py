@@ -8,6 +8,7 @@ lambda = 0, epsilon = 0.01. Each (variable, tiling) interpolates its three weigh
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -19,6 +20,11 @@ from keeper_agents.representations.tiled import Features, TiledValueRepresentati
 @dataclass(frozen=True)
 class RbfParams:
     """Grid RBF parameters (Keepaway RBF defaults)."""
+
+    LIMITS: ClassVar[dict[str, str]] = {
+        "n_tilings": "[1, 1024]", "tile_widths": "(0, inf)", "table_size": "[64, 2**27]",
+        "alpha": "(0, 1]", "lambda_": "[0, 1)", "epsilon": "[0, 1]", "sigma": "(0, 100]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     n_tilings: int = 32
     """offset grids per variable (as the CMAC's tilings)"""

@@ -58,19 +58,40 @@ def make_representation(name: str | type[Representation], task, params=None,
     return representation_class(name)(task, params, seed)
 
 
+def _header_fields(path, meta: dict):
+    """(name, params, task dict, seed, state) of a header, each of the right JSON shape."""
+    shapes = {"name": (str, "string"), "params": (dict, "object"), "task": (dict, "object"),
+              "seed": (int, "integer"), "state": (dict, "object")}
+    for key, (kind, label) in shapes.items():
+        value = meta.get(key, 0 if key == "seed" else {} if key == "state" else None)
+        if not isinstance(value, kind) or isinstance(value, bool):
+            raise CheckpointError(f"{path}: checkpoint header field {key!r} must be a JSON "
+                                  f"{label}, got {type(value).__name__} {str(value)[:60]!r}")
+    return (meta["name"], meta["params"], meta["task"], meta.get("seed", 0),
+            meta.get("state", {}))
+
+
 def load_representation(path: str | os.PathLike, task=None) -> Representation:
     """Rebuild a saved representation (CheckpointError if the file is unusable)."""
     meta, arrays = read_checkpoint(path)
-    name = meta.get("name")
+    name, params, saved_task, seed, state = _header_fields(path, meta)
     if name not in REGISTRY:
         raise CheckpointError(f"{path}: unknown representation {name!r}; "
                               f"valid: {sorted(REGISTRY)}")
-    if task is not None and task_to_dict(task) != meta["task"]:
-        raise CheckpointError(f"{path}: saved for task {meta['task']}, not {task_to_dict(task)}")
-    rep = make_representation(name, task or task_from_dict(meta["task"]), meta["params"],
-                              meta.get("seed", 0))
     try:
-        rep.restore(arrays, meta.get("state", {}))
-    except (KeyError, ValueError, RuntimeError) as e:
+        saved = task_from_dict(saved_task)
+    except (TypeError, ValueError) as e:
+        raise CheckpointError(f"{path}: checkpoint header task {str(saved_task)[:80]} is not a "
+                              f"task ({str(e).splitlines()[0]})") from None
+    if task is not None and task_to_dict(task) != task_to_dict(saved):
+        raise CheckpointError(f"{path}: saved for task {saved_task}, not {task_to_dict(task)}")
+    try:
+        rep = make_representation(name, task or saved, params, seed)
+    except (TypeError, ValueError) as e:
+        raise CheckpointError(f"{path}: checkpoint header parameters are not valid for {name} "
+                              f"({str(e).splitlines()[0]})") from None
+    try:
+        rep.restore(arrays, state)
+    except (KeyError, ValueError, RuntimeError, TypeError, IndexError) as e:
         raise CheckpointError(f"{path}: checkpoint does not match {name} ({e})") from e
     return rep

@@ -3,9 +3,11 @@
 Subscribes to /keepaway/<agent>/experience (keepaway_msgs/Experience), keeps the tuples in
 arrival order and, when the replay ends, trains the target with the transfer method the
 `transfer` CLI runs (same tuples, same seed -> same checkpoint), writes the checkpoint, exits 0.
-The end: the replay's end marker (/keepaway_replay/end, once every tuple it counts arrived), the
-service /keepaway/<agent>/train_offline (std_srvs/Trigger), or --idle-timeout seconds without a
-tuple. Pipeline: `offline_keeper --agent keeper_0 ... & replay BAG --topics
+The end: the replay's end marker (/keepaway_replay/end, once every tuple it counts arrived) or
+the service /keepaway/<agent>/train_offline (std_srvs/Trigger). It gives up (exit 1, nothing
+written) when the tuples the marker counted have not all arrived --end-grace s after it, or after
+--idle-timeout s without a tuple and without the marker (counted from the start, so a replay
+that never starts or dies halfway is reported, not half-trained on). Pipeline: `offline_keeper --agent keeper_0 ... & replay BAG --topics
 /keepaway/keeper_0/experience --wait-subscribers 1`. One agent's tuples arrive in bag order; with
 several agents, tuples of different topics keep their arrival order, which can differ from the
 bag's, and order-dependent methods may then differ from `transfer` in the last digits.
@@ -13,7 +15,6 @@ bag's, and order-dependent methods may then differ from `transfer` in the last d
 
 from __future__ import annotations
 
-import argparse
 import json
 import signal
 import sys
@@ -22,6 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from keepaway_sim.cli.args import SEED, Parser, add_force, number
+from keepaway_sim.outputs import check_output_file
 from transfer_tools.offline_run import TransferSpec
 from transfer_tools.ros.replay_node import END_TOPIC, strip_ros_args
 
@@ -39,7 +42,7 @@ class OfflineConfig(TransferSpec):
     out: str = ""
     """checkpoint to write; "" = checkpoints/<agent>_<method>.npz"""
     idle_timeout_s: float = 0.0
-    """train after this many seconds without a tuple (0: only marker or service)"""
+    """give up after this many seconds without a tuple and without the end marker (0: never)"""
     end_grace_s: float = 10.0
     """after the end marker, wait this long for tuples it counts that did not arrive yet"""
 
@@ -48,45 +51,55 @@ def parse_args(argv: list[str] | None) -> OfflineConfig:
     """Parse and check the command line (ROS arguments removed first); exits 2 if bad."""
     from transfer_tools.cli.common import episode_range, json_dict
     d = OfflineConfig()
-    p = argparse.ArgumentParser(prog="offline_keeper", description=__doc__.splitlines()[0])
+    p = Parser(prog="offline_keeper", description=__doc__.splitlines()[0])
     p.add_argument("--agent", action="append", dest="agents", help="keeper_<k>, repeatable "
                    "(default keeper_0)")
     p.add_argument("--method", default=d.method, help="transfer method (default %(default)s)")
     p.add_argument("--target", default=d.target, help="target representation")
     p.add_argument("--target-params", type=json_dict, default={}, help="JSON object")
     p.add_argument("--target-task", default="", help="target task (default: experience's)")
-    p.add_argument("--region-size", type=float, default=0.0, dest="region_size_m")
+    p.add_argument("--region-size", type=number("[8, 68]"), default=0.0, dest="region_size_m")
     p.add_argument("--params", type=json_dict, default={}, help="method parameters, JSON")
     p.add_argument("--mapping", default="", help="inter-task mapping (task methods)")
     p.add_argument("--source", default="", help="source checkpoint or representation name")
+    add_force(p)
     p.add_argument("--episodes", type=episode_range, metavar="A:B", help="episode range")
-    p.add_argument("--last", type=int, help="only the last N tuples")
-    p.add_argument("--seed", type=int, default=0, help="seed of the target")
+    p.add_argument("--last", type=number("[1, 1e12]", integer=True), help="only the last N tuples")
+    p.add_argument("--seed", type=SEED, default=0, help="seed of the target")
     p.add_argument("--out", default="", help="checkpoint to write (.npz)")
-    p.add_argument("--idle-timeout", type=float, default=0.0, dest="idle_timeout_s",
-                   metavar="S", help="train after S s without a tuple (0: off)")
-    p.add_argument("--end-grace", type=float, default=d.end_grace_s, dest="end_grace_s",
+    p.add_argument("--idle-timeout", type=number("[0, 1e7]"), default=0.0, dest="idle_timeout_s",
+                   metavar="S", help="give up after S s without a tuple and without the replay's "
+                   "end marker (0: wait forever)")
+    p.add_argument("--end-grace", type=number("[0, 1e7]"), default=d.end_grace_s,
+                   dest="end_grace_s",
                    metavar="S", help="wait for counted tuples after the end marker")
-    args = p.parse_args(strip_ros_args(sys.argv[1:] if argv is None else argv))
-    cfg = OfflineConfig(**{**vars(args), "agents": tuple(args.agents or d.agents)})
+    args = vars(p.parse_args(strip_ros_args(sys.argv[1:] if argv is None else argv)))
+    force = args.pop("force")
+    cfg = OfflineConfig(**{**args, "agents": tuple(args["agents"] or d.agents)})
     try:
         check_config(cfg)
+        source = cfg.source if cfg.source.endswith(".npz") else None
+        check_output_file(output_path(cfg), [source], force)
     except (ValueError, OSError) as e:
         p.error(str(e).splitlines()[0])
     return cfg
 
 
+def output_path(cfg: OfflineConfig) -> Path:
+    """The checkpoint the keeper writes (--out, else checkpoints/<agent>_<method>.npz)."""
+    return Path(cfg.out or Path("checkpoints") / f"{cfg.agents[0]}_{cfg.method}.npz")
+
+
 def check_config(cfg: OfflineConfig) -> None:
     """ValueError saying what is wrong before any tuple is collected."""
-    from keeper_agents.representations.base import resolve_params
-    from keeper_agents.representations.registry import representation_class
     from keepaway_sim.ros.topics import keeper_index
     from transfer_tools.methods import get_method
+    from transfer_tools.offline_run import check_spec
 
     for agent in cfg.agents:
         keeper_index(agent)
     method = get_method(cfg.method)
-    resolve_params(representation_class(cfg.target).Params, cfg.target_params)
+    check_spec(cfg)
     if method.needs_source and not cfg.source.endswith(".npz"):
         raise ValueError(f"method {method.name} needs --source CHECKPOINT.npz")
     if cfg.source.endswith(".npz") and not Path(cfg.source).is_file():
@@ -123,14 +136,57 @@ def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     used = sorted(set(exp.representation[exp.decisions].tolist()))
     say(f"received {origin}: {exp.summary()}; acted: {', '.join(used)}")
     result = run_transfer(cfg, exp, origin, say)
-    out = cfg.out or str(Path("checkpoints") / f"{cfg.agents[0]}_{cfg.method}.npz")
-    Path(out).parent.mkdir(parents=True, exist_ok=True)
-    return result, Path(result.target.save(out))
+    return result, Path(result.target.save(output_path(cfg)))
 
 
 def missing_tuples(expected: dict[str, int], received: dict[str, int]) -> dict[str, int]:
     """Topic -> tuples the end marker counted that have not arrived."""
     return {t: n - received.get(t, 0) for t, n in expected.items() if received.get(t, 0) < n}
+
+
+class EndWatch:
+    """When collecting ends (the non-ROS core of the node's timing): tuples and the replay's end
+    marker arrive; `verdict` says whether to train now, give up, or keep waiting."""
+
+    def __init__(self, topics: list[str], idle_timeout_s: float, end_grace_s: float,
+                 clock=time.monotonic):
+        self.clock = clock
+        self.idle_timeout_s, self.end_grace_s = idle_timeout_s, end_grace_s
+        self.received = {t: 0 for t in topics}
+        self.last_tuple = clock()  # the idle time counts from the start, not the first tuple
+        self.expected: dict[str, int] | None = None  # counts of the end marker
+        self.end_at = 0.0
+
+    def tuple_arrived(self, topic: str) -> None:
+        self.received[topic] += 1
+        self.last_tuple = self.clock()
+
+    def end_marker(self, counts: dict) -> None:
+        """The replay published counts[topic] tuples on each topic (first marker wins)."""
+        if self.expected is None:
+            self.expected = {t: int(counts.get(t, 0)) for t in self.received}
+            self.end_at = self.clock()
+
+    def verdict(self) -> tuple[bool, str] | None:
+        """(True, why) to train now, (False, why) to give up untrained, None to keep waiting."""
+        got = sum(self.received.values())
+        if self.expected is not None:
+            missing = missing_tuples(self.expected, self.received)
+            if not missing:
+                return True, "end marker"
+            if self.clock() - self.end_at > self.end_grace_s:
+                return False, (f"the replay's end marker counted {sum(self.expected.values())} "
+                               f"tuples, {got} arrived (missing {missing}) within "
+                               f"{self.end_grace_s:g} s; not trained on a part")
+            return None
+        idle = self.idle_timeout_s
+        if idle and self.clock() - self.last_tuple > idle:
+            if not got:
+                return False, f"no experience tuple in {idle:g} s (is a replay publishing?)"
+            return False, (f"{got} tuples, then {idle:g} s without a tuple and without the "
+                           f"replay's end marker (did the replay die?); not trained on a part "
+                           f"of unknown size")
+        return None
 
 
 class OfflineKeeperNode:
@@ -156,16 +212,12 @@ class OfflineKeeperNode:
         self.train_srv = node.create_service(
             Trigger, f"/keepaway/{cfg.agents[0]}/train_offline", self.on_train)
         self.tuples: list = []
-        self.received = {t: 0 for t in self.topics}
-        self.last_tuple = time.monotonic()
-        self.expected: dict[str, int] | None = None  # counts of the end marker
-        self.end_at = 0.0
+        self.watch = EndWatch(self.topics, cfg.idle_timeout_s, cfg.end_grace_s)
         self.done: tuple[bool, str] | None = None  # (success, message) once trained
 
     def on_tuple(self, topic: str, msg) -> None:
         self.tuples.append(msg)
-        self.received[topic] += 1
-        self.last_tuple = time.monotonic()
+        self.watch.tuple_arrived(topic)
 
     def on_end(self, msg) -> None:
         """End marker: the counts of our topics that the replay published."""
@@ -174,9 +226,13 @@ class OfflineKeeperNode:
         except (ValueError, KeyError, TypeError):
             self.say(f"warning: ignoring a malformed end marker {msg.data[:80]!r}")
             return
-        if self.expected is None:
-            self.expected = {t: int(counts.get(t, 0)) for t in self.topics}
-            self.end_at = time.monotonic()
+        if not isinstance(counts, dict):
+            self.say(f"warning: ignoring a malformed end marker {msg.data[:80]!r}")
+            return
+        try:
+            self.watch.end_marker(counts)
+        except (TypeError, ValueError):
+            self.say(f"warning: ignoring a malformed end marker {msg.data[:80]!r}")
 
     def on_train(self, request, response):
         """Trigger: train now on what arrived; rejected (node unchanged) while nothing did."""
@@ -191,17 +247,15 @@ class OfflineKeeperNode:
         return response
 
     def due(self) -> str | None:
-        """Why training is due now (end marker complete or its grace over, idle), or None."""
-        if self.expected is not None:
-            missing = missing_tuples(self.expected, self.received)
-            if not missing:
-                return "end marker"
-            if time.monotonic() - self.end_at > self.cfg.end_grace_s:
-                self.say(f"warning: end marker counted tuples that never arrived: {missing}")
-                return "end marker (incomplete)"
-        idle = self.cfg.idle_timeout_s
-        if idle and self.tuples and time.monotonic() - self.last_tuple > idle:
-            return f"{idle:g} s without a tuple"
+        """Why training is due now (end marker complete), or None; giving up sets `done`."""
+        verdict = self.watch.verdict()
+        if verdict is None:
+            return None
+        train, why = verdict
+        if train:
+            return why
+        self.done = (False, f"not trained: {why}")
+        self.say(f"error: {self.done[1]}")
         return None
 
     def finish(self, why: str) -> None:

@@ -42,7 +42,7 @@ def test_round_trip_gives_identical_q_values_and_actions(name, task, states, tmp
 def test_header_records_name_params_and_task(task, states, tmp_path):
     path = trained("cmac", task, states).save(tmp_path / "c.npz")
     meta, arrays = read_checkpoint(path)
-    assert meta["name"] == "cmac" and meta["version"] == 1
+    assert meta["name"] == "cmac" and meta["version"] == 2
     assert meta["params"]["alpha"] == 0.125 and meta["task"]["n_takers"] == 2
     assert set(arrays) == {"weights", "is_set"}
     with zipfile.ZipFile(path) as z:  # no pickled objects anywhere
@@ -101,7 +101,7 @@ def test_weights_from_another_tile_hash_are_rejected(task, states, tmp_path):
         arrays = {k: z[k] for k in z.files}
     meta = json.loads(arrays.pop("__meta__").tobytes())
     meta["state"]["tile_hash"] = "fnv1a-per-action-0"
-    meta["digest"] = _digest(arrays)  # a well-formed file, only the hash differs
+    meta["digest"] = _digest(arrays, meta)  # a well-formed file, only the hash differs
     np.savez(tmp_path / "old.npz", __meta__=np.frombuffer(json.dumps(meta).encode(), np.uint8),
              **arrays)
     with pytest.raises(CheckpointError, match="hashed with 'fnv1a-per-action-0'"):

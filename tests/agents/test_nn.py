@@ -46,9 +46,9 @@ def test_same_seed_same_network_other_seed_other_network(task, states):
 
 
 def test_bad_network_parameters_are_rejected(task):
-    with pytest.raises(ValueError, match="activation must be one of"):
+    with pytest.raises(ValueError, match="activation: must be one of"):
         make_representation("nn", task, {"activation": "softsign"})
-    with pytest.raises(ValueError, match="hidden sizes"):
+    with pytest.raises(ValueError, match=r"hidden\[0\]: must be in \[1, 4096\]"):
         make_representation("nn", task, {"hidden": [0]})
 
 

@@ -56,7 +56,11 @@ def test_cli_rejects_bad_requests(tmp_path, capsys):
     assert "valid: ['cmac', 'cmac2d', 'neat', 'nn', 'rbf']" in capsys.readouterr().err
     assert main(["-p", "alfa=1", "--out", str(tmp_path)]) == 2
     assert "unknown parameter(s) ['alfa']" in capsys.readouterr().err
-    assert main(["--init-from", str(tmp_path / "nothing"), "--out", str(tmp_path)]) == 2
+    with pytest.raises(SystemExit) as exc:
+        main(["--init-from", str(tmp_path / "nothing"), "--out", str(tmp_path)])
+    assert exc.value.code == 2 and "no such directory" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    assert main(["--init-from", str(tmp_path / "empty"), "--out", str(tmp_path / "o")]) == 2
     assert "no such checkpoint file" in capsys.readouterr().err
 
 

@@ -125,9 +125,10 @@ def test_cli_bad_input_is_one_line_and_nonzero(tmp_path, capsys):
     bad.write_text(yaml.safe_dump(mutate(["arms", 0, "method"], "nope")))
     assert cli.main([str(bad), "--out", str(tmp_path / "o")]) == 2
     assert "method: unknown method 'nope'" in capsys.readouterr().err
-    assert cli.main(["complexification", "--quick", "--workers", "0", "--out",
-                     str(tmp_path)]) == 2
-    assert "--workers must be >= 1" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["complexification", "--quick", "--workers", "0", "--out", str(tmp_path)])
+    assert exc.value.code == 2
+    assert "argument --workers: must be in [1, 4096], got 0" in capsys.readouterr().err
 
 
 def test_cli_help_works(capsys):

@@ -87,7 +87,7 @@ def test_unknown_topic(tmp_path, capsys):
 def test_bad_options_exit_2(tmp_path, capsys):
     for argv, message in ((["b.mcap", "--rate", "0"], "--rate must be > 0"),
                           (["b.mcap", "--rate", "2", "--fast"], "not allowed with argument"),
-                          (["b.mcap", "--episodes", "3"], "invalid episode_range value: '3'")):
+                          (["b.mcap", "--episodes", "3"], "episodes must look like FIRST:LAST, got '3'")):
         with pytest.raises(SystemExit) as exc:
             replay_main(argv)
         assert exc.value.code == 2 and message in capsys.readouterr().err

@@ -1,5 +1,5 @@
 """Smoke tests of the real entry points on tiny budgets."""
-
+import pytest
 from PIL import Image
 
 from keepaway_sim.cli import benchmark, render
@@ -18,8 +18,10 @@ def test_render_cli_writes_gif_and_strip(tmp_path, capsys):
 
 
 def test_render_cli_rejects_bad_task(capsys):
-    assert render.main(["--task", "3x2", "--no-gif"]) == 2
-    assert "task name must look like '3v2'" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        render.main(["--task", "3x2", "--no-gif"])
+    assert exc.value.code == 2
+    assert "argument --task: task name must look like '3v2'" in capsys.readouterr().err
 
 
 def test_benchmark_cli_prints_every_policy(capsys):
@@ -27,4 +29,6 @@ def test_benchmark_cli_prints_every_policy(capsys):
     out = capsys.readouterr().out
     for name in ("random", "always_hold", "hand_coded"):
         assert name in out
-    assert benchmark.main(["--episodes", "1"]) == 2
+    with pytest.raises(SystemExit) as exc:
+        benchmark.main(["--episodes", "1"])
+    assert exc.value.code == 2

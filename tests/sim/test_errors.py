@@ -6,13 +6,14 @@ from keepaway_sim import KeepawayGame, KeepawayParams, ServerParams, TaskConfig,
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"region_size_m": -20.0}, "region_size_m must be a positive"),
-    ({"region_size_m": 0.0}, "region_size_m must be a positive"),
-    ({"region_size_m": 5.0}, "region_size_m must be >= 8"),
-    ({"n_keepers": 0}, "n_keepers must be an integer >= 2"),
-    ({"n_keepers": 1}, "n_keepers must be an integer >= 2"),
-    ({"n_takers": 0}, "n_takers must be an integer >= 1"),
-    ({"n_keepers": 2.5}, "n_keepers must be an integer"),
+    ({"region_size_m": -20.0}, r"region_size_m: must be in \[8, 68\]"),
+    ({"region_size_m": 0.0}, r"region_size_m: must be in \[8, 68\]"),
+    ({"region_size_m": 5.0}, r"region_size_m: must be in \[8, 68\]"),
+    ({"region_size_m": float("nan")}, "region_size_m: must be a finite number"),
+    ({"n_keepers": 0}, r"n_keepers: must be in \[2, 11\]"),
+    ({"n_keepers": 1}, r"n_keepers: must be in \[2, 11\]"),
+    ({"n_takers": 0}, r"n_takers: must be in \[1, 11\]"),
+    ({"n_keepers": 2.5}, "n_keepers: expected int"),
 ])
 def test_bad_task(kwargs, match):
     with pytest.raises(ValueError, match=match):

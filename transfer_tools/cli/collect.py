@@ -4,34 +4,38 @@ The bag holds `/keepaway/<agent>/experience` in the same MCAP format as the reco
 """
 from __future__ import annotations
 
-import argparse
 import sys
 
 from keeper_agents.representations import load_representation
 from keepaway_sim import TaskConfig
+from keepaway_sim.cli.args import SEED, Parser, add_force, number, task_name
+from keepaway_sim.outputs import atomic_path, check_output_file
 from keepaway_sim.policies import POLICIES
 from transfer_tools.cli.common import run_cli
 from transfer_tools.experience import write_experience
 from transfer_tools.play import FixedPolicy, play
 
 
-def parser() -> argparse.ArgumentParser:
+def parser() -> Parser:
     """The collect command line."""
-    p = argparse.ArgumentParser(prog="collect", description=__doc__)
+    p = Parser(prog="collect", description=__doc__)
     who = p.add_mutually_exclusive_group(required=True)
     who.add_argument("--checkpoint", action="append", metavar="CKPT",
                      help="representation checkpoint (once: shared by all keepers; or one per "
                           "keeper, repeated)")
     who.add_argument("--policy", choices=sorted(POLICIES), help="benchmark policy instead")
-    p.add_argument("--task", default=None, help="NvM task (default: the checkpoint's, or 3v2)")
-    p.add_argument("--region-size", type=float, default=20.0, help="region side (m)")
-    p.add_argument("--tuples", type=int, default=1000, help="experience tuples to record")
+    p.add_argument("--task", type=task_name, default=None, help="NvM task (default: the checkpoint's, or 3v2)")
+    p.add_argument("--region-size", type=number("[8, 68]"), default=20.0,
+                   help="region side (m)")
+    p.add_argument("--tuples", type=number("[1, 1e9]", integer=True), default=1000,
+                   help="experience tuples to record")
     p.add_argument("--agent", action="append", help="record only these agents (keeper_0, ...)")
     p.add_argument("--learn", action="store_true", help="keep learning while collecting")
     p.add_argument("--explore", action="store_true",
                    help="act exploring (default: greedy / NEAT champion)")
-    p.add_argument("--seed", type=int, default=0, help="game seed")
-    p.add_argument("--out", required=True, help="output .mcap file")
+    p.add_argument("--seed", type=SEED, default=0, help="game seed")
+    p.add_argument("--out", required=True, help="output .mcap file (new unless --force)")
+    add_force(p)
     return p
 
 
@@ -40,8 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
 
     def body() -> int:
-        if args.tuples < 1:
-            raise ValueError(f"--tuples must be >= 1, got {args.tuples}")
+        check_output_file(args.out, args.checkpoint or [], args.force, folder_ok=True)
         if args.policy:
             task = TaskConfig.from_name(args.task or "3v2", args.region_size)
             reps = [FixedPolicy(task, args.policy, args.seed)]
@@ -53,11 +56,20 @@ def main(argv: list[str] | None = None) -> int:
                                  f"not {args.task}")
             for r in reps:
                 r.explore = args.explore
+            if len(reps) not in (1, task.n_keepers):
+                raise ValueError(f"--checkpoint: give one (shared) or {task.n_keepers} (one per "
+                                 f"keeper of {task.name}), got {len(reps)}")
+        agents = [f"keeper_{k}" for k in range(task.n_keepers)]
+        unknown = [a for a in args.agent or [] if a not in agents]
+        if unknown:
+            raise ValueError(f"--agent {unknown[0]}: no such agent in {task.name}; valid: "
+                             f"{agents}")
         result = play(task, reps, seed=args.seed, tuples=args.tuples, learning=args.learn,
                       record=True, record_agents=args.agent)
         if len(result.experience) == 0:
             raise ValueError(f"no experience recorded for agents {args.agent}")
-        write_experience(args.out, result.experience)
+        with atomic_path(args.out) as tmp:  # no partial bag under the final name
+            write_experience(tmp, result.experience)
         print(f"wrote {args.out}: {result.experience.summary()}; "
               f"{len(result.hold_time_s)} episodes played, mean hold "
               f"{result.hold_time_s.mean():.2f} s")

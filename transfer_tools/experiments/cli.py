@@ -14,23 +14,28 @@ import dataclasses
 import json
 import os
 import sys
+from pathlib import Path
 
+from keepaway_sim.cli.args import SEED, Parser, fail, number
+from keepaway_sim.outputs import check_output_dir
 from transfer_tools.experiments.config import load, scenario_names, validate
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="experiment", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = Parser(prog="experiment", description=__doc__,
+               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", help=f"a shipped scenario {scenario_names()} or a .yaml path")
     p.add_argument("--out", "-o", required=True, help="results directory (resumable)")
     p.add_argument("--quick", action="store_true", help="the scenario's small CI variant")
-    p.add_argument("--trials", type=int, help="override the number of trials")
-    p.add_argument("--seed", type=int, help="override the base seed")
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
+    p.add_argument("--trials", type=number("[1, 100000]", integer=True),
+                   help="override the number of trials")
+    p.add_argument("--seed", type=SEED, help="override the base seed")
+    p.add_argument("--workers", type=number("[1, 4096]", integer=True),
+                   default=os.cpu_count() or 1,
                    help="parallel trials (1 = in this process); default: all cores")
     p.add_argument("--ray", metavar="ADDRESS|local",
                    help="run trials as Ray tasks on a cluster (or a local Ray instance)")
-    p.add_argument("--limit", type=int, metavar="N",
+    p.add_argument("--limit", type=number("[1, 1e9]", integer=True), metavar="N",
                    help="run at most N unfinished trials, then stop (continue later)")
     p.add_argument("--partial", action="store_true",
                    help="if trials remain, summarise the finished ones (marked partial)")
@@ -41,9 +46,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        if args.workers < 1:
-            raise ValueError(f"--workers must be >= 1, got {args.workers}")
         sc = load(args.scenario, quick=args.quick)
+        scenario_file = args.scenario if Path(args.scenario).suffix else None
+        # continuing a run is what --out means here; only a file or an input is refused
+        check_output_dir(args.out, [scenario_file], option="--out", resume=True)
         overrides = {k: v for k, v in (("trials", args.trials), ("seed", args.seed))
                      if v is not None}
         if overrides:
@@ -53,8 +59,7 @@ def main(argv: list[str] | None = None) -> int:
                       ray_address=args.ray, limit=args.limit, progress=not args.quiet,
                       partial=args.partial)
     except (ValueError, TypeError, OSError) as e:
-        print(f"experiment: error: {e}", file=sys.stderr)
-        return 2
+        return fail("experiment", e)
     line = {"scenario": sc.name, "out": str(outcome.out), "ran": outcome.ran,
             "skipped": outcome.skipped, "remaining": outcome.remaining}
     if outcome.summary is not None:

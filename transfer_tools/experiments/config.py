@@ -11,9 +11,12 @@ import copy
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import yaml
 
+from keepaway_sim.outputs import safe_name
+from keepaway_sim.validation import check_number
 from transfer_tools.experiments.typed import build
 
 SCENARIO_DIR = Path(__file__).parent / "scenarios"
@@ -30,6 +33,9 @@ def transfer_methods() -> dict:
 @dataclass(frozen=True)
 class LearnerSpec:
     """Keepers learning on-line: representation, task and simulated hours."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"hours": "[0, 100000]", "region_size_m": "[8, 68]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     representation: str
     """registered representation name (cmac, cmac2d, rbf, nn, neat)"""
@@ -50,6 +56,9 @@ class LearnerSpec:
 @dataclass(frozen=True)
 class CollectSpec:
     """Recording experience tuples from the trained source (its time counts in total time)."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"tuples": "[1, 100000000]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     tuples: int
     """decision tuples to keep (the last ones recorded)"""
@@ -91,6 +100,9 @@ class Comparison:
 class Claim:
     """One of the paper's claims and the metric that checks it."""
 
+    LIMITS: ClassVar[dict[str, str]] = {"comparison": "[0, 1000]"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
+
     text: str
     """the claim as the paper states it"""
     metric: str
@@ -104,6 +116,11 @@ class Claim:
 @dataclass(frozen=True)
 class Scenario:
     """A paper experiment (or a user's): arms, trials, statistics settings."""
+
+    LIMITS: ClassVar[dict[str, str]] = {"trials": "[1, 100000]", "seed": "[0, 2**63]",
+                                        "block_hours": "(0, 100000]", "threshold_s": "(0, 1e6]",
+                                        "alpha": "(0, 1)"}
+    """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     name: str
     """scenario name (file stem)"""
@@ -237,10 +254,9 @@ def _check_arm(arm: ArmSpec, where: str) -> None:
 
 def validate(sc: Scenario) -> Scenario:
     """Semantic checks beyond types; ValueError names the field and what is valid."""
-    if sc.trials < 1:
-        raise ValueError(f"{sc.name}.trials: must be >= 1, got {sc.trials}")
-    if not sc.block_hours > 0:
-        raise ValueError(f"{sc.name}.block_hours: must be > 0, got {sc.block_hours}")
+    safe_name(sc.name, "scenario name")  # used as a file name inside --out
+    for name in ("trials", "seed"):  # also checked here: the CLI overrides them
+        check_number(getattr(sc, name), f"{sc.name}.{name}", Scenario.LIMITS[name], integer=True)
     if not sc.arms:
         raise ValueError(f"{sc.name}.arms: at least one arm is needed")
     names = [a.name for a in sc.arms]

@@ -9,34 +9,20 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from keepaway_sim.outputs import atomic_write_text, child, safe_name
 from transfer_tools.experiments.trials import TrialResult
 
 CURVE_HEADER = ("phase", "phase_hours", "total_hours", "hold_time_s")
-_UMASK = os.umask(0)
-os.umask(_UMASK)
 
 
 def atomic_write(path: Path, text: str) -> None:
     """Write text to a temporary file beside `path`, then rename it over `path`."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are ordinary files
-        with os.fdopen(fd, "w", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    atomic_write_text(path, text)
 
 
 def json_safe(value: Any) -> Any:
@@ -51,7 +37,7 @@ def json_safe(value: Any) -> Any:
 
 
 def trial_paths(out: Path, arm: str, trial: int) -> tuple[Path, Path]:
-    base = out / "trials" / arm / f"trial_{trial:03d}"
+    base = child(out, "trials", safe_name(arm, "arm name"), f"trial_{trial:03d}")
     return base.with_suffix(".csv"), base.with_suffix(".json")
 
 

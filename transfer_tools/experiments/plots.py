@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from keepaway_sim.outputs import atomic_path
 from transfer_tools.experiments import stats
 from transfer_tools.experiments.analysis import AXES
 from transfer_tools.experiments.config import Scenario
@@ -41,8 +42,8 @@ def plot_run(sc: Scenario, blocks: dict, path: Path, quick: bool, tag: str = "")
     tag = " [QUICK smoke run: not a reproduction]" if quick else (f" [{tag}]" if tag else "")
     fig.suptitle(f"{sc.name}: mean and 95% CI over {sc.trials} trials{tag}", fontsize=10)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100)
     plt.close(fig)
     return path
 

@@ -18,6 +18,8 @@ from typing import Any, Callable, Iterator
 
 import yaml
 
+from keepaway_sim.outputs import child, safe_name
+
 from transfer_tools.experiments.analysis import summarize
 from transfer_tools.experiments.config import Scenario, to_dict
 from transfer_tools.experiments.files import atomic_write, is_finished, json_safe, write_trial
@@ -126,14 +128,14 @@ def finish(sc: Scenario, out: Path, quick: bool, partial: bool = False) -> dict[
     walls = []
     for arm in sc.arms:
         for i in range(sc.trials):
-            meta = json.loads((out / "trials" / arm.name / f"trial_{i:03d}.json").read_text())
+            meta = json.loads(child(out, "trials", arm.name, f"trial_{i:03d}.json").read_text())
             walls.append(meta["info"].get("wall_s", 0.0))
     summary["trial_wall_s_total"] = round(sum(walls), 1)
     summary = json_safe(summary)
     atomic_write(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False) + "\n")
     write_tables(sc, blocks, out)
     tag = f"PARTIAL: {sc.trials} of {planned} trials" if summary["partial"] else ""
-    plot_run(sc, blocks, out / f"{sc.name}.png", quick, tag)
+    plot_run(sc, blocks, child(out, safe_name(f"{sc.name}.png", "name")), quick, tag)
     return summary
 
 
