@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from keepaway_sim.cli.args import SEED, Parser, task_name, add_force, existing_path, number
+from keepaway_sim.cli.args import SEED, Parser, add_force, number, task_name
 from keepaway_sim.game import KeepawayGame
 from keepaway_sim.outputs import atomic_path, check_output_file
 from keepaway_sim.policies import POLICIES, make_policy
@@ -21,7 +21,7 @@ from keepaway_sim.task import TaskConfig
 
 def build_parser() -> Parser:
     p = Parser(prog="render", description=__doc__.splitlines()[0])
-    p.add_argument("bag", nargs="?", type=existing_path, help="render a recorded episode of this MCAP bag instead "
+    p.add_argument("bag", nargs="?", help="render a recorded episode of this MCAP bag instead "
                    "(its /keepaway/field markers; --task/--policy/--seed are then unused)")
     p.add_argument("--task", type=task_name, default="3v2", help="N keepers 'v' M takers, e.g. 3v2, 4v3")
     p.add_argument("--region", type=number("[8, 68]"), default=20.0,

@@ -87,7 +87,7 @@ def test_unknown_topic(tmp_path, capsys):
 def test_bad_options_exit_2(tmp_path, capsys):
     for argv, message in ((["b.mcap", "--rate", "0"], "--rate must be > 0"),
                           (["b.mcap", "--rate", "2", "--fast"], "not allowed with argument"),
-                          (["b.mcap", "--episodes", "3"], "episodes must look like FIRST:LAST, got '3'")):
+                          (["b.mcap", "--episodes", "3"], "episodes must look like FIRST:LAST")):
         with pytest.raises(SystemExit) as exc:
             replay_main(argv)
         assert exc.value.code == 2 and message in capsys.readouterr().err
@@ -118,7 +118,7 @@ def test_ros2_run_replay_reports_a_missing_bag(tmp_path):
     (["--target-params", '{"bogus": 1}'], "bogus"),
     (["--agent", "taker_1"], "agent id must look like 'keeper_0'"),
     (["--method", "complexify"], "method complexify needs --source CHECKPOINT.npz"),
-    (["--last", "0"], "--last must be >= 1"),
+    (["--last", "0"], "argument --last: must be in [1"),
 ])
 def test_offline_keeper_rejects_bad_options(argv, message, capsys):
     with pytest.raises(SystemExit) as exc:
