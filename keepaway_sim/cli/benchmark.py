@@ -20,6 +20,8 @@ def build_parser() -> Parser:
     p.add_argument("--task", type=task_name, default="3v2", help="e.g. 3v2, 4v3, 5v4")
     p.add_argument("--region", type=number("[8, 68]"), default=20.0,
                    help="region side in metres")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--policy", action="append", choices=sorted(POLICIES),
                    help="policy to evaluate (repeatable; default all)")
     p.add_argument("--episodes", type=number("[2, 1e8]", integer=True), default=1000,
@@ -35,12 +37,12 @@ def main(argv: list[str] | None = None) -> int:
     """Print the policy table (and optionally the batched throughput)."""
     args = build_parser().parse_args(argv)
     try:
-        task = TaskConfig.from_name(args.task, args.region)
+        task = TaskConfig.from_name(args.task, args.region, args.physics)
     except ValueError as exc:
-        return fail("sim_benchmark", f"--task: {exc}")
+        return fail("sim_benchmark", exc)
     for name in args.policy or sorted(POLICIES):
         s = evaluate(task, name, args.episodes, args.seed, noise=not args.no_noise)
-        print(f"{task.name} {task.region_size_m:g}m {name:12s} {s.line()}")
+        print(f"{task.name} {task.region_size_m:g}m {task.physics} {name:12s} {s.line()}")
     if args.throughput_cycles > 0:
         games = BatchedGames(task, 64, seed=args.seed, noise=not args.no_noise)
         games.run("hand_coded", 10)

@@ -23,9 +23,12 @@ def build_parser() -> Parser:
     p = Parser(prog="render", description=__doc__.splitlines()[0])
     p.add_argument("bag", nargs="?", help="render a recorded episode of this MCAP bag instead "
                    "(its /keepaway/field markers; --task/--policy/--seed are then unused)")
-    p.add_argument("--task", type=task_name, default="3v2", help="N keepers 'v' M takers, e.g. 3v2, 4v3")
+    p.add_argument("--task", type=task_name, default="3v2",
+                   help="N keepers 'v' M takers, e.g. 3v2, 4v3")
     p.add_argument("--region", type=number("[8, 68]"), default=20.0,
                    help="region side in metres")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--policy", default="hand_coded", choices=sorted(POLICIES),
                    help="keeper policy")
     p.add_argument("--seed", type=SEED, default=0, help="game seed")
@@ -52,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.bag is not None:
         return render_bag(args)
     try:
-        task = TaskConfig.from_name(args.task, args.region)
+        task = TaskConfig.from_name(args.task, args.region, args.physics)
         check_counts(args)
         name = f"keepaway_{task.name}_{args.policy}_seed{args.seed}_ep{args.episode}"
         check_outputs(args, name)

@@ -40,6 +40,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--task", type=task_name, default="3v2", help="NvM, e.g. 3v2 or 4v3")
     p.add_argument("--region-size", type=number("[8, 68]"), default=20.0,
                    help="region side (m)")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--hours", type=number("(0, 100000]"), default=1.0,
                    help="simulated hours to train")
     p.add_argument("--seed", type=SEED, default=0)
@@ -84,7 +86,8 @@ def main(argv: list[str] | None = None) -> int:
                                  f"parameters, got {type(params).__name__}")
         params.update(parse_params(args.param))
         cfg = TrainConfig(representation=args.representation, task=args.task,
-                          region_size_m=args.region_size, hours=args.hours, seed=args.seed,
+                          region_size_m=args.region_size, physics=args.physics,
+                          hours=args.hours, seed=args.seed,
                           params=params, shared=args.shared, noise=not args.no_noise,
                           checkpoint_every_hours=args.checkpoint_every, init_from=args.init_from,
                           evaluate=args.evaluate, max_wall_s=60.0 * args.max_wall_minutes)

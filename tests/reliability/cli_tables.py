@@ -68,6 +68,7 @@ BAD_VALUES: list[Case] = [
         *_numeric("--max-wall-minutes", skip=("-1",)), (["--max-wall-minutes", "-1"], "-1"),
         (["--task", "100v2"], "--task"), (["--task", "3x2"], "--task"),
         (["--task", "1v1"], "--task"), (["--representation", "bogus"], "bogus"),
+        (["--physics", "v8"], "physics"),
         (["--param", "alpha=.nan"], "alpha"), (["--param", "alpha=.inf"], "alpha"),
         (["--param", "alpha=-1"], "alpha"), (["--param", "alpha=x"], "alpha"),
         (["--param", "alpha=[1]"], "alpha"), (["--param", "n_tilings=2.5"], "n_tilings"),
@@ -116,7 +117,7 @@ BAD_VALUES: list[Case] = [
         (["--agent", "keeper_9"], "keeper_9"), (["--agent", "taker_0"], "taker_0"),
         *_numeric("--tuples", ("0", "2.5")), *_numeric("--seed"), *_numeric("--region-size"),
         (["--task", "100v2"], "--task"), (["--task", "3v"], "--task"),
-        (["--policy", "bogus"], "--policy"),
+        (["--policy", "bogus"], "--policy"), (["--physics", "v8"], "physics"),
     ]),
     *_cases("collect", ["--tuples", "20", "--out", "{out}"], [
         (["--checkpoint", "{missing}"], "missing"),
@@ -139,6 +140,7 @@ BAD_VALUES: list[Case] = [
         *_numeric("--episode", ("1.5",)), *_numeric("--max-cycles", ("0",)),
         *_numeric("--panels", ("0",)), *_numeric("--fps", ("0",)),
         (["--policy", "bogus"], "--policy"), (["{missing}"], "missing"),
+        (["--physics", "v8"], "physics"),
     ]),
     Case("render", ("--max-cycles", "5", "--no-gif", "--out-dir", "{file}"), "--out-dir"),
     Case("render", ("--max-cycles", "5", "--out-dir", "{outdir}", "--strip", "{dir}"),
@@ -147,7 +149,7 @@ BAD_VALUES: list[Case] = [
     *_cases("sim_benchmark", ["--episodes", "2", "--policy", "random"], [
         (["--task", "100v2"], "--task"), *_numeric("--region"), *_numeric("--seed"),
         *_numeric("--episodes", ("1",)), *_numeric("--throughput-cycles"),
-        (["--policy", "bogus"], "--policy"),
+        (["--policy", "bogus"], "--policy"), (["--physics", "v8"], "physics"),
     ]),
     # experiment --------------------------------------------------------------------------------
     *_cases("experiment", ["--out", "{outdir}", "-q", "--workers", "1"], [

@@ -24,9 +24,12 @@ def parser() -> Parser:
                      help="representation checkpoint (once: shared by all keepers; or one per "
                           "keeper, repeated)")
     who.add_argument("--policy", choices=sorted(POLICIES), help="benchmark policy instead")
-    p.add_argument("--task", type=task_name, default=None, help="NvM task (default: the checkpoint's, or 3v2)")
+    p.add_argument("--task", type=task_name, default=None,
+                   help="NvM task (default: the checkpoint's, or 3v2)")
     p.add_argument("--region-size", type=number("[8, 68]"), default=20.0,
                    help="region side (m)")
+    p.add_argument("--physics", default="v9",
+                   help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--tuples", type=number("[1, 1e9]", integer=True), default=1000,
                    help="experience tuples to record")
     p.add_argument("--agent", action="append", help="record only these agents (keeper_0, ...)")
@@ -46,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     def body() -> int:
         check_output_file(args.out, args.checkpoint or [], args.force, folder_ok=True)
         if args.policy:
-            task = TaskConfig.from_name(args.task or "3v2", args.region_size)
+            task = TaskConfig.from_name(args.task or "3v2", args.region_size, args.physics)
             reps = [FixedPolicy(task, args.policy, args.seed)]
         else:
             reps = [load_representation(path) for path in args.checkpoint]
@@ -54,6 +57,7 @@ def main(argv: list[str] | None = None) -> int:
             if args.task and args.task != task.name:
                 raise ValueError(f"{args.checkpoint[0]}: checkpoint is for {task.name}, "
                                  f"not {args.task}")
+            task = TaskConfig(task.n_keepers, task.n_takers, task.region_size_m, args.physics)
             for r in reps:
                 r.explore = args.explore
             if len(reps) not in (1, task.n_keepers):
