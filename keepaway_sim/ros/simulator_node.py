@@ -52,7 +52,7 @@ class SimConfig:
     """realtime: wall time per cycle"""
     field_every: int = 10
     """publish the field markers every so many cycles (0: never)"""
-    wait_keepers_s: float = 120.0
+    wait_keepers_s: float = 600.0
     """at start, wait up to this long for every keeper and reader to be matched, then exit 1
     without starting (0: wait forever)"""
     min_subscribers: int = 1

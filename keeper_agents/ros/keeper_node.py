@@ -53,7 +53,7 @@ class KeeperConfig:
     min_subscribers: int = 1
     """readers the Decision topic must have before the keeper joins (simulator + recorder: 2);
     the Experience topic needs one fewer"""
-    simulator_timeout_s: float = 120.0
+    simulator_timeout_s: float = 600.0
     """give up (exit 1) after this long without a state from the simulator or, before joining,
     without the readers it needs; 0 = wait forever. Waiting is logged."""
     checkpoint_every: int = 50
@@ -467,7 +467,11 @@ def main(argv: list[str] | None = None) -> int:
         loop.close()
         keeper.node.destroy_node()
         rclpy.try_shutdown()
-    return rc
+    # Everything is saved and shut down. Interpreter finalization (DDS teardown in C++
+    # destructors, "no Python frame") was seen hanging past the watchdog under load: skip it.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(rc)
 
 
 def run(keeper: KeeperNode, stop: list, loop) -> int:
