@@ -1,4 +1,4 @@
-"""Experience tables: keepaway_msgs/Experience tuples as numpy arrays, to/from MCAP bags.
+"""Experience tables: keepaway_msgs/Experience tuples as numpy arrays, to/from rosbag2 bags.
 
 Experience is a trajectory stream per agent (docs/architecture.md): each decision is
 (state, action, reward since the agent's previous decision); the episode end is one terminal
@@ -164,17 +164,24 @@ def to_messages(table: ExperienceTable) -> list[dict[str, Any]]:
 
 
 def write_experience(path_or_writer: str | os.PathLike | BagWriter,
-                     table: ExperienceTable) -> None:
-    """Write a table to an MCAP bag on `/keepaway/<agent>/experience` (log time = stamp)."""
+                     table: ExperienceTable, overwrite: bool = False) -> None:
+    """Write a table to a bag on `/keepaway/<agent>/experience` (log time = stamp).
+
+    A path (bag directory, or `.mcap` for a bare file) is written under a temporary name and
+    renamed when complete; an existing bag is replaced only with `overwrite`.
+    """
     own = not isinstance(path_or_writer, BagWriter)
-    writer = BagWriter(path_or_writer) if own else path_or_writer
+    writer = BagWriter(path_or_writer, atomic=True, overwrite=overwrite) if own \
+        else path_or_writer
+    ok = False
     try:
         for msg in to_messages(table):
             stamp = msg["stamp"]["sec"] * 1_000_000_000 + msg["stamp"]["nanosec"]
             writer.write(experience_topic(msg["agent"]), msg, stamp, type_name=EXPERIENCE_TYPE)
+        ok = True
     finally:
         if own:
-            writer.close()
+            writer.close() if ok else writer.abort()
 
 
 def experience_topics(reader: BagReader) -> dict[str, str]:

@@ -186,12 +186,7 @@ def clock_time_ns(data: bytes) -> int:
 
 
 def _episode_field(reader: BagReader, decoders: dict, m) -> int:
-    decoder = decoders.get(m.type_name)
-    if decoder is None:
-        from mcap_ros2._dynamic import generate_dynamic
-        decoder = decoders[m.type_name] = generate_dynamic(
-            m.type_name, reader.schema_text(m.type_name))[m.type_name]
-    return int(decoder(m.data).episode)
+    return int(reader.decode(m.type_name, m.data).episode)
 
 
 class Pacer:

@@ -3,7 +3,7 @@
 Wired as ``ros2 run keepaway render``. Either plays an episode in-process, or, given a BAG,
 renders a recorded episode from the simulator's field markers in it. Examples:
     python -m keepaway_sim.cli.render --task 3v2 --policy hand_coded --seed 0 --out-dir runs/render
-    ros2 run keepaway render runs/demo/run.mcap --episode 3
+    ros2 run keepaway render runs/demo --episode 3
 """
 
 from __future__ import annotations
@@ -20,7 +20,8 @@ from keepaway_sim.task import TaskConfig
 
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="render", description=__doc__.splitlines()[0])
-    p.add_argument("bag", nargs="?", help="render a recorded episode of this MCAP bag instead "
+    p.add_argument("bag", nargs="?", help="render a recorded episode of this bag (directory or "
+                   ".mcap) instead "
                    "(its /keepaway/field markers; --task/--policy/--seed are then unused)")
     p.add_argument("--task", default="3v2", help="N keepers 'v' M takers, e.g. 3v2, 4v3")
     p.add_argument("--region", type=float, default=20.0, help="region side in metres")

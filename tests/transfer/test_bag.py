@@ -102,7 +102,7 @@ def test_writer_encodes_numpy_arrays(tmp_path, make_experience):
     with BagWriter(out) as writer:
         writer.write(TOPIC, msg, log_time_ns=0, type_name=TYPE)
     (got,) = BagReader(out).messages()
-    assert got.message.state == msg["state"].tolist()
+    assert got.message.state.tolist() == msg["state"].tolist()
 
 
 def test_topic_filter(tmp_path, make_experience):
@@ -175,7 +175,7 @@ def test_recover_cli_errors(tmp_path, capsys):
     with BagWriter(head) as writer:
         writer.add_topic(TOPIC, TYPE)
     head.write_bytes(head.read_bytes()[:-40])
-    with pytest.raises(NothingToRecoverError, match="head.mcap: no finished chunk"):
+    with pytest.raises(NothingToRecoverError, match="head.mcap: nothing to recover"):
         recover(head)
 
 

@@ -27,3 +27,7 @@ class UnknownTypeError(BagError):
 
 class NothingToRecoverError(BagError):
     """A damaged bag without a single finished chunk."""
+
+
+class CorruptBagError(BagError):
+    """Damaged MCAP data (CRC mismatch, undecompressable chunk, broken record); recover it."""

@@ -1,131 +1,169 @@
-"""Salvage the finished chunks of an MCAP file cut short (e.g. a recorder killed by SIGKILL).
+"""Salvage every intact chunk of damaged or unfinished bags into a new, finished bag.
 
-Records are scanned from the start; the scan stops at the first record that is incomplete or whose
-chunk fails its CRC. Schemas, channels (with their metadata) and the messages of every complete
-chunk are written to a new, finished bag.
+Each MCAP file is walked record by record (transfer_tools.bag.scan): a chunk that fails to
+decompress or its CRC is skipped and reported; after bytes that are no record at all the walk
+resumes at the next well-formed record (at the summary's chunk offsets first, where the file has
+a summary). Schemas, channels (with their metadata) and the messages of every good chunk go to
+the output, written under a temporary name and renamed when complete; an existing output is
+never replaced unless `force`. A bag directory's output is a bag directory with a new
+metadata.yaml.
 """
 from __future__ import annotations
 
-import io
 import os
-import struct
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from mcap.data_stream import ReadDataStream
-from mcap.opcode import Opcode
-from mcap.records import Channel, Chunk, Message, Schema
-from mcap.stream_reader import breakup_chunk
+from mcap.reader import SeekingReader
+from mcap.records import Channel, Footer, Message, Schema
 
-from .errors import (
-    BagNotFoundError, NothingToRecoverError, NotMcapError, TruncatedBagError, WrongProfileError,
-)
+from .errors import BagError, BagNotFoundError, NothingToRecoverError, NotMcapError
+from .layout import find_bag
 from .reader import MAGIC, read_header
+from .scan import ChunkContent, Damage, walk
 from .writer import BagWriter, WriterParams
 
 
 @dataclass
 class RecoveryReport:
-    """What `recover` salvaged."""
+    """What `recover` salvaged and what it skipped."""
 
     source: Path
     output: Path
     messages: int = 0
-    chunks: int = 0
-    bytes_read: int = 0  # bytes of the source scanned up to the last good record
-    bytes_lost: int = 0  # bytes after it
-    complete: bool = False  # the source was already a finished file
+    chunks: int = 0  # good chunks
+    complete: bool = False  # every source file was finished and undamaged
+    skipped: list[tuple[Path, Damage]] = field(default_factory=list)
+    orphans: int = 0  # messages whose channel or schema is lost
     topics: dict[str, int] = field(default_factory=dict)
 
     def summary(self) -> str:
         """One line for the CLI."""
-        state = "was complete" if self.complete else f"lost {self.bytes_lost} trailing bytes"
+        cut = [d for _, d in self.skipped if d.what.startswith("cut short")]
+        damaged = len(self.skipped) - len(cut)
+        parts = ["was complete"] if self.complete else []
+        if damaged:
+            parts.append(f"skipped {damaged} damaged part(s)")
+        if cut:
+            parts.append(f"cut short: {sum(d.end - d.start for d in cut)} trailing bytes lost")
+        if self.orphans:
+            parts.append(f"{self.orphans} messages without channel dropped")
         return (f"recovered {self.messages} messages in {self.chunks} chunks from {self.source} "
-                f"({state}) -> {self.output}")
+                f"({', '.join(parts) or 'was unfinished'}) -> {self.output}")
+
+    def skipped_lines(self) -> list[str]:
+        """One line per skipped part: file, byte range, what."""
+        return [f"skipped {p.name} bytes {d.start}..{d.end}: {d.what}" for p, d in self.skipped]
 
 
 def default_output(source: Path) -> Path:
-    """`run.mcap` -> `run.recovered.mcap` beside it."""
+    """`run.mcap` -> `run.recovered.mcap`; bag directory `run` -> `run.recovered`."""
+    if source.is_dir():
+        return source.with_name(source.name + ".recovered")
     return source.with_name(source.stem + ".recovered.mcap")
 
 
-def _scan(data: bytes, report: RecoveryReport):
-    """Yield the good top-level records; stops at the first incomplete or bad one."""
-    pos = len(MAGIC)
-    while pos + 9 <= len(data):
-        opcode = data[pos]
-        (length,) = struct.unpack_from("<Q", data, pos + 1)
-        end = pos + 9 + length
-        if end > len(data):
-            break
-        body = data[pos + 9:end]
-        if opcode == Opcode.CHUNK:
-            try:
-                chunk = Chunk.read(ReadDataStream(io.BytesIO(body)))
-                records = breakup_chunk(chunk, validate_crc=True)
-            except Exception:  # a damaged final chunk ends the scan  # noqa: BLE001
-                break
+def source_files(source: Path) -> list[Path]:
+    """The MCAP files of a bag to recover (a damaged metadata.yaml is no obstacle)."""
+    if not source.exists():
+        raise BagNotFoundError(f"{source}: no such bag file")
+    if not source.is_dir():
+        return [source]
+    try:
+        return list(find_bag(source).files)
+    except BagError:
+        files = sorted(p for p in source.glob("*.mcap") if p.is_file())
+        if not files:
+            raise NotMcapError(f"{source}: is a directory without .mcap files, not a bag") \
+                from None
+        return files
+
+
+def _summary_hints(path: Path) -> tuple[list[int], dict[int, Schema], dict[int, Channel]]:
+    """Chunk offsets, schemas and channels from the summary, if it is readable."""
+    try:
+        with open(path, "rb") as f:
+            summary = SeekingReader(f, validate_crcs=True).get_summary()
+    except Exception:  # damaged or missing summary: the walk alone finds the chunks  # noqa: BLE001
+        return [], {}, {}
+    if summary is None:
+        return [], {}, {}
+    return ([c.chunk_start_offset for c in summary.chunk_indexes], dict(summary.schemas),
+            dict(summary.channels))
+
+
+def _salvage(path: Path, report: RecoveryReport):
+    """(schemas, channels, messages) of one file; damage goes to the report."""
+    data = path.read_bytes()
+    if data[:8] != MAGIC:
+        raise NotMcapError(f"{path}: not an MCAP file (bad magic)")
+    try:
+        profile, _ = read_header(path)
+    except BagError:
+        raise NothingToRecoverError(f"{path}: cut short or damaged inside its header") from None
+    if profile != "ros2":
+        raise NotMcapError(f"{path}: MCAP profile is {profile!r}, not 'ros2'")
+    hints, schemas, channels = _summary_hints(path)
+    messages: list[Message] = []
+    finished = False
+    for item in walk(data, len(MAGIC), tolerant=True, hints=hints):
+        if isinstance(item, Damage):
+            report.skipped.append((path, item))
+            continue
+        records = item.records if isinstance(item, ChunkContent) else [item]
+        if isinstance(item, ChunkContent):
             report.chunks += 1
-            yield from records
-        elif opcode == Opcode.SCHEMA:
-            yield Schema.read(ReadDataStream(io.BytesIO(body)))
-        elif opcode == Opcode.CHANNEL:
-            yield Channel.read(ReadDataStream(io.BytesIO(body)))
-        elif opcode == Opcode.MESSAGE:
-            yield Message.read(ReadDataStream(io.BytesIO(body)), length)
-        elif opcode in (Opcode.DATA_END, Opcode.FOOTER):
-            report.complete = data.endswith(MAGIC)
-            report.bytes_read = end
-            return
-        report.bytes_read = end
-        pos = end
+        for r in records:
+            if isinstance(r, Schema):
+                schemas.setdefault(r.id, r)
+            elif isinstance(r, Channel):
+                channels.setdefault(r.id, r)
+            elif isinstance(r, Message):
+                messages.append(r)
+        if isinstance(item, Footer):
+            finished = True
+    return schemas, channels, messages, finished
 
 
 def recover(source: str | os.PathLike, output: str | os.PathLike | None = None,
-            params: WriterParams | None = None) -> RecoveryReport:
-    """Write the complete chunks of `source` to `output` (default `<stem>.recovered.mcap`)."""
+            params: WriterParams | None = None, force: bool = False) -> RecoveryReport:
+    """Write the intact chunks of `source` to `output` (default beside it, see default_output)."""
     source = Path(source)
-    if not source.is_file():
-        raise BagNotFoundError(f"{source}: no such bag file")
+    files = source_files(source)
     output = Path(output) if output is not None else default_output(source)
-    if output.resolve() == source.resolve():
+    same = output.resolve() == source.resolve() or any(
+        output.resolve() == f.resolve() for f in files)
+    if same:
         raise NotMcapError(f"{source}: recovery output must differ from the source")
-    data = source.read_bytes()
-    if data[:8] != MAGIC:
-        raise NotMcapError(f"{source}: not an MCAP file (bad magic)")
-    try:
-        profile, _ = read_header(source)
-    except TruncatedBagError:
-        raise NothingToRecoverError(f"{source}: cut short inside its header") from None
-    if profile != "ros2":
-        raise WrongProfileError(f"{source}: MCAP profile is {profile!r}, not 'ros2'")
+    if (output.exists() or output.is_symlink()) and not force:
+        raise BagError(f"{output}: already exists (not replaced; use --force to replace it)")
     report = RecoveryReport(source=source, output=output)
-    schemas: dict[int, Schema] = {}
-    channels: dict[int, Channel] = {}
-    messages: list[Message] = []
-    for record in _scan(data, report):
-        if isinstance(record, Schema):
-            schemas[record.id] = record
-        elif isinstance(record, Channel):
-            channels[record.id] = record
-        elif isinstance(record, Message):
-            messages.append(record)
-    report.bytes_lost = len(data) - report.bytes_read if not report.complete else 0
-    usable = [m for m in messages if m.channel_id in channels
-              and channels[m.channel_id].schema_id in schemas]
-    if not usable:
-        raise NothingToRecoverError(f"{source}: no finished chunk with messages to recover")
-    with BagWriter(output, params) as writer:
-        for cid in sorted(channels):
-            ch = channels[cid]
-            if ch.schema_id not in schemas:
+    topics: dict[str, tuple[Schema, Channel]] = {}
+    stream: list[tuple[int, int, str, Message]] = []
+    all_finished = True
+    for path in files:
+        schemas, channels, messages, finished = _salvage(path, report)
+        all_finished &= finished
+        for ch in channels.values():
+            if ch.schema_id in schemas:
+                topics.setdefault(ch.topic, (schemas[ch.schema_id], ch))
+        for m in messages:
+            ch = channels.get(m.channel_id)
+            if ch is None or ch.schema_id not in schemas:
+                report.orphans += 1
                 continue
-            schema = schemas[ch.schema_id]
-            writer.add_topic(ch.topic, schema.name, schema_data=schema.data.decode(),
+            stream.append((m.log_time, len(stream), ch.topic, m))
+    report.complete = all_finished and not report.skipped and not report.orphans
+    if not stream:
+        skipped = "; ".join(report.skipped_lines()[:3]) or "no chunk with messages"
+        raise NothingToRecoverError(f"{source}: nothing to recover ({skipped})")
+    stream.sort(key=lambda s: (s[0], s[1]))
+    with BagWriter(output, params, atomic=True, overwrite=force) as writer:
+        for topic, (schema, ch) in topics.items():
+            writer.add_topic(topic, schema.name, schema_data=schema.data.decode(errors="replace"),
                              metadata=dict(ch.metadata))
-        for m in usable:
-            topic = channels[m.channel_id].topic
+        for _, _, topic, m in stream:
             writer.write(topic, m.data, m.log_time, m.publish_time)
             report.topics[topic] = report.topics.get(topic, 0) + 1
-    report.messages = len(usable)
+    report.messages = len(stream)
     return report

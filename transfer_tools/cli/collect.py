@@ -1,6 +1,7 @@
 """`ros2 run keepaway collect`: play a checkpoint or benchmark policy in-process, write experience.
 
-The bag holds `/keepaway/<agent>/experience` in the same MCAP format as the recorder writes.
+The bag (a rosbag2 bag directory, or a bare .mcap) holds `/keepaway/<agent>/experience` in the
+format the recorder writes; it appears under its name only when complete.
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--explore", action="store_true",
                    help="act exploring (default: greedy / NEAT champion)")
     p.add_argument("--seed", type=int, default=0, help="game seed")
-    p.add_argument("--out", required=True, help="output .mcap file")
+    p.add_argument("--out", required=True, help="output bag: a directory (rosbag2 bag) or a .mcap file")
     return p
 
 

@@ -1,4 +1,4 @@
-"""`ros2 run keepaway recover BAG`: salvage the finished chunks of a bag cut short by a crash."""
+"""`ros2 run keepaway recover BAG`: salvage every intact chunk of a damaged or unfinished bag."""
 from __future__ import annotations
 
 import argparse
@@ -8,17 +8,24 @@ from transfer_tools.bag import BagError, recover
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Recover BAG into OUT (default `<stem>.recovered.mcap`) and say what was recovered."""
+    """Recover BAG into OUT (default beside it) and say what was recovered and skipped."""
     parser = argparse.ArgumentParser(prog="recover", description=__doc__)
-    parser.add_argument("bag", help="the damaged .mcap file")
-    parser.add_argument("-o", "--output", help="recovered file (default: BAG.recovered.mcap)")
+    parser.add_argument("bag", help="the damaged bag: a bag directory or a .mcap file")
+    parser.add_argument("-o", "--output",
+                        help="recovered bag: a directory (rosbag2 bag with metadata.yaml) or "
+                             "a .mcap file (default: BAG.recovered[.mcap] beside BAG)")
+    parser.add_argument("--force", action="store_true",
+                        help="replace OUTPUT if it exists (it is replaced only once complete)")
     args = parser.parse_args(argv)
     try:
-        report = recover(args.bag, args.output)
+        report = recover(args.bag, args.output, force=args.force)
     except (BagError, OSError) as exc:
-        print(f"recover: error: {exc}", file=sys.stderr)
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        print(f"recover: error: {text}", file=sys.stderr)
         return 1
     print(report.summary())
+    for line in report.skipped_lines():
+        print(f"  {line}")
     for topic, count in sorted(report.topics.items()):
         print(f"  {topic}: {count}")
     return 0

@@ -19,7 +19,7 @@ def parser() -> argparse.ArgumentParser:
     """The transfer command line."""
     p = argparse.ArgumentParser(prog="transfer", description=__doc__)
     p.add_argument("--method", required=True, help=f"one of {sorted(METHODS)}")
-    p.add_argument("--bag", help="experience bag (.mcap)")
+    p.add_argument("--bag", help="experience bag (bag directory or .mcap)")
     p.add_argument("--source", help="source checkpoint (needed by complexify) or the source "
                                     "representation's name (checked against the bag)")
     p.add_argument("--target", required=True, help=f"target representation: {sorted(REGISTRY)}")

@@ -1,9 +1,13 @@
-"""`ros2 run keepaway recorder`: record topics to an MCAP bag in the rosbag2 conventions (issue 5).
+"""`ros2 run keepaway recorder`: record topics to a rosbag2 bag with MCAP storage (issue 5).
 
 Raw subscriptions (the CDR bytes as they came off the wire) written by transfer_tools.bag's
 BagWriter, with the publishers' offered QoS as channel metadata. Default: every /keepaway topic
 and /clock (the task's standard topics subscribed at once, others as they are discovered).
+The output is a bag directory (`-o DIR`: DIR/metadata.yaml, DIR/DIR_0.mcap) or `-o X.mcap`
+with metadata.yaml beside it; an existing bag is never replaced.
 SIGINT/SIGTERM: take what is still queued, close the file. After SIGKILL: `recover` the bag.
+A failed write (disk full): the bag is cut back to its last complete chunk and finished, the
+error is printed and the exit status is 1.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ class RecorderConfig:
     """What the recorder is run with."""
 
     output: str = ""
-    """bag file (.mcap); "" = bags/keepaway_<UTC time>.mcap"""
+    """bag directory, or X.mcap (metadata.yaml beside it); "" = bags/keepaway_<UTC time>"""
     topics: tuple[str, ...] = ()
     """exact topics to record; () = every /keepaway topic and /clock"""
     task: str = "3v2"
@@ -38,7 +42,8 @@ def parse_args(argv: list[str] | None) -> RecorderConfig:
     """Parse the command line (ROS arguments removed first); exits 2 with a message if bad."""
     d = RecorderConfig()
     p = argparse.ArgumentParser(prog="recorder", description=__doc__.splitlines()[0])
-    p.add_argument("--output", "-o", default=d.output, help="bag path (.mcap)")
+    p.add_argument("--output", "-o", default=d.output,
+                   help="bag directory, or X.mcap with metadata.yaml beside it")
     p.add_argument("--topics", nargs="*", default=list(d.topics),
                    help="topics to record (default: /keepaway/* and /clock)")
     p.add_argument("--task", default=d.task, help="task whose standard topics to expect")
@@ -79,20 +84,37 @@ def message_class(type_name: str):
     return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
+def _policy(value) -> str:
+    """An rclpy QoS policy enum as rosbag2 (rmw_qos_*_policy_to_str) spells it."""
+    name = getattr(value, "name", str(value)).lower()
+    return {"best_effort": "best_effort", "reliable": "reliable", "keep_last": "keep_last",
+            "keep_all": "keep_all", "volatile": "volatile", "transient_local": "transient_local",
+            "automatic": "automatic", "manual_by_topic": "manual_by_topic",
+            "system_default": "system_default", "best_available": "best_available"}.get(
+        name, "unknown")
+
+
+def _duration(value) -> tuple[int, int]:
+    """An rclpy Duration as rosbag2's (sec, nsec); rmw's infinite stays infinite."""
+    from transfer_tools.bag.qos import INFINITE
+    ns = int(getattr(value, "nanoseconds", 0))
+    if ns < 0 or ns >= INFINITE[0] * 1_000_000_000 + INFINITE[1]:
+        return INFINITE
+    return ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def offered_qos(node, topic: str) -> list:
-    """The publishers' QoS of a topic as transfer_tools.bag QosProfiles."""
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, ReliabilityPolicy
+    """The publishers' QoS of a topic as transfer_tools.bag QosProfiles (all nine fields)."""
     from transfer_tools.bag import QosProfile
     out = []
     for info in node.get_publishers_info_by_topic(topic):
         q = info.qos_profile
         out.append(QosProfile(
-            history="keep_all" if q.history == HistoryPolicy.KEEP_ALL else "keep_last",
-            depth=int(q.depth),
-            reliability="best_effort" if q.reliability == ReliabilityPolicy.BEST_EFFORT
-            else "reliable",
-            durability="transient_local" if q.durability == DurabilityPolicy.TRANSIENT_LOCAL
-            else "volatile"))
+            history=_policy(q.history), depth=int(q.depth), reliability=_policy(q.reliability),
+            durability=_policy(q.durability), deadline=_duration(q.deadline),
+            lifespan=_duration(q.lifespan), liveliness=_policy(q.liveliness),
+            liveliness_lease_duration=_duration(q.liveliness_lease_duration),
+            avoid_ros_namespace_conventions=bool(q.avoid_ros_namespace_conventions)))
     return out
 
 
@@ -107,6 +129,7 @@ class RecorderNode:
         self.subs: dict[str, object] = {}
         self.types: dict[str, str] = {}
         self.counts: dict[str, int] = {}
+        self.error = ""  # set when the bag could not be written
         expected = standard_topics(cfg.task)
         wanted = cfg.topics or tuple(expected)
         self.new = [self.subscribe(t, expected[t]) for t in wanted if t in expected]
@@ -139,10 +162,18 @@ class RecorderNode:
 
     def on_message(self, topic: str, data: bytes, info) -> None:
         """Raw CDR -> the bag (the topic's channel is added at its first message)."""
-        if self.counts[topic] == 0:
-            self.writer.add_topic(topic, self.types[topic], offered_qos(self.node, topic) or None)
+        from transfer_tools.bag import BagError
+        if self.error:
+            return
+        try:
+            if self.counts[topic] == 0:
+                self.writer.add_topic(topic, self.types[topic],
+                                      offered_qos(self.node, topic) or None)
+            self.writer.write(topic, data, info["received_timestamp"], info["source_timestamp"])
+        except BagError as e:  # disk full or another write failure: stop, say what was kept
+            self.error = str(e)
+            return
         self.counts[topic] += 1
-        self.writer.write(topic, data, info["received_timestamp"], info["source_timestamp"])
 
     def discover(self) -> list:
         """Subscribe to selected topics that appeared since the last look."""
@@ -154,7 +185,7 @@ class RecorderNode:
 
 
 def default_output() -> str:
-    return time.strftime("bags/keepaway_%Y%m%d_%H%M%S.mcap", time.gmtime())
+    return time.strftime("bags/keepaway_%Y%m%d_%H%M%S", time.gmtime())
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -167,10 +198,13 @@ def main(argv: list[str] | None = None) -> int:
     from transfer_tools.bag import BagError, BagWriter, WriterParams
 
     path = Path(cfg.output or default_output())
+    if hasattr(signal, "SIGXFSZ"):  # a file-size limit: an error from write(), not a kill
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         writer = BagWriter(path, WriterParams(chunk_size_bytes=cfg.chunk_size,
-                                              compression=cfg.compression))
+                                              compression=cfg.compression),
+                           with_metadata=True)
     except (OSError, BagError) as e:
         print(f"recorder: error: {e}", file=sys.stderr)
         return 1
@@ -187,18 +221,25 @@ def main(argv: list[str] | None = None) -> int:
     rec.node.get_logger().info(f"recording to {path}")
     next_look = 0.0
     try:
-        while not stop:
+        while not stop and not rec.error:
             loop.spin_once(0.1)
             if time.monotonic() >= next_look:
                 for sub in rec.discover():
                     loop.add_subscription(sub)
                 next_look = time.monotonic() + cfg.discover_every_s
-        loop.take_all()
+        if not rec.error:
+            loop.take_all()
     finally:
-        writer.close()
+        try:
+            writer.close()
+        except BagError as e:
+            rec.error = rec.error or str(e)
         loop.close()
         rec.node.destroy_node()
         rclpy.try_shutdown()
+    if rec.error:
+        print(f"recorder: error: {rec.error.splitlines()[0]}", file=sys.stderr, flush=True)
+        return 1
     total = sum(rec.counts.values())
     print(f"recorder: {path}: {total} messages", flush=True)
     for topic, count in sorted(rec.counts.items()):

@@ -30,7 +30,7 @@ class ReplayConfig:
     """What the replay is run with."""
 
     bag: str = ""
-    """the .mcap bag to replay"""
+    """the bag to replay (bag directory or .mcap)"""
     topics: tuple[str, ...] = ()
     """only these topics (/clock among them to keep simulated time); () = all"""
     rate: float = 1.0
@@ -66,7 +66,7 @@ def parse_args(argv: list[str] | None) -> ReplayConfig:
     """Parse the command line (no ROS needed, so --help works anywhere); exits 2 if bad."""
     from transfer_tools.cli.common import episode_range
     p = argparse.ArgumentParser(prog="replay", description=__doc__.splitlines()[0])
-    p.add_argument("bag", help="bag file (.mcap)")
+    p.add_argument("bag", help="bag directory or .mcap file")
     p.add_argument("--topics", nargs="+", default=[], metavar="TOPIC",
                    help="only these topics (default: all, /clock included)")
     pace = p.add_mutually_exclusive_group()
@@ -307,6 +307,9 @@ def main(argv: list[str] | None = None) -> int:
         if cfg.wait_subscribers:
             replay.wait_for_subscribers(cfg.wait_subscribers, cfg.wait_timeout_s)
         wall = replay.run()
+    except BagError as e:  # damage found while playing (a chunk that fails its check)
+        say(f"error: {str(e).splitlines()[0]}")
+        return 1
     finally:
         loop.close()
         rn.node.destroy_node()
