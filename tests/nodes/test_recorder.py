@@ -91,3 +91,34 @@ def test_sigkilled_recorder_bag_is_recovered(procs, policy_keepers, tmp_path):
     assert 0 < states <= end["total_cycles"] + end["episodes"]
     with AnyReader([out]) as reader:
         assert sum(c.msgcount for c in reader.connections) == recovered
+
+
+def test_recorder_on_a_full_disk_exits_with_an_error_and_a_readable_bag(procs, policy_keepers,
+                                                                        tmp_path):
+    import resource
+    import yaml
+    limit = 48 * 1024
+
+    def small_files():  # a full disk, as the recorder sees it: writes fail with EFBIG
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    run = tmp_path / "run"
+    run.mkdir()
+    err = tmp_path / "full.err"
+    with open(err, "wb") as log:
+        recorder = subprocess.Popen([sys.executable, "-m", RECORDER, "--output",
+                                     str(run / "run.mcap"), "--chunk-size", "8192"],
+                                    stdout=log, stderr=log, preexec_fn=small_files)
+    procs.children.append(recorder)
+    procs.sim("--seed", "7", "--episodes", "12", "--min-subscribers", "2").result(240)
+    if recorder.poll() is None:
+        recorder.send_signal(signal.SIGINT)
+    assert recorder.wait(60) == 1, err.read_text()
+    errors = [line for line in err.read_text().splitlines() if "error" in line.lower()]
+    assert len(errors) == 1 and errors[0].startswith("recorder: error: "), errors
+    assert "file size limit reached" in errors[0] and "Traceback" not in err.read_text()
+    kept = int(re.search(r"finished with the (\d+) messages", errors[0]).group(1))
+    assert kept > 0 and BagReader(run).message_count == kept
+    info = yaml.safe_load((run / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["message_count"] == kept
+    assert sorted(p.name for p in run.iterdir()) == ["metadata.yaml", "run.mcap"]

@@ -1,7 +1,6 @@
 """Bad inputs of replay and the offline keeper: one-line errors, non-zero exits, before any ROS."""
 from __future__ import annotations
 
-import struct
 import subprocess
 import sys
 
@@ -59,9 +58,13 @@ def truncated(tmp_path):
         for m in reader.messages(decode=False):
             w.write(m.topic, m.data, m.log_time_ns)
     data = small.read_bytes()
-    (summary_start,) = struct.unpack_from("<Q", data, len(data) - 8 - 29 + 9)  # footer record
+    from mcap.reader import make_reader
+    with open(small, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes,
+                        key=lambda c: c.chunk_start_offset)
+    last = chunks[int(len(chunks) * 0.85)]  # cut inside a chunk 85% of the way through
     cut = tmp_path / "cut.mcap"
-    cut.write_bytes(data[:int(summary_start * 0.85)])
+    cut.write_bytes(data[:last.chunk_start_offset + last.chunk_length // 2])
     return full, cut
 
 

@@ -170,3 +170,49 @@ def test_a_killed_writer_leaves_a_metadata_yaml_of_its_finished_chunks(tmp_path)
     assert report.output == tmp_path / "run.recovered" and report.messages == 300
     with AnyReader([report.output]) as reader:
         assert sum(1 for _ in reader.messages()) == 300
+
+
+FULL = """
+import signal, sys
+signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+from transfer_tools.bag import BagError, BagWriter, WriterParams
+atomic = sys.argv[2] == "atomic"
+w = BagWriter(sys.argv[1], WriterParams(chunk_size_bytes=4096), atomic=atomic)
+msg = dict(agent="keeper_0", task="3v2", state=[0.5] * 13, action=0, q_values=[0.0] * 3)
+try:
+    for i in range(100000):
+        msg["cycle"] = i
+        msg["state"] = [float(i + k) for k in range(13)]
+        w.write("/keepaway/keeper_0/experience", msg, i, type_name="keepaway_msgs/msg/Experience")
+    w.close()
+except BagError as e:
+    print(e)
+    sys.exit(1)
+"""
+
+
+@pytest.mark.parametrize("mode", ["recording", "atomic"])
+def test_a_full_disk_gives_an_error_and_keeps_what_was_written(tmp_path, mode):
+    import resource
+    limit = 64 * 1024
+
+    def small_files():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    target = tmp_path / "bag"
+    result = subprocess.run([sys.executable, "-c", FULL, str(target), mode],
+                            capture_output=True, text=True, timeout=300, preexec_fn=small_files)
+    assert result.returncode == 1, result.stderr
+    (line,) = result.stdout.splitlines()
+    assert "file size limit reached while writing" in line
+    if mode == "atomic":  # nothing under the final name, no temporary left
+        assert list(tmp_path.iterdir()) == []
+        return
+    assert "finished with the" in line
+    kept = int(line.split("finished with the ")[1].split()[0])
+    reader = BagReader(target)
+    assert kept > 0 and reader.message_count == kept
+    assert sum(t.message_count for t in reader.topics.values()) == kept
+    info = yaml.safe_load((target / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["message_count"] == kept
+    assert sorted(p.name for p in target.iterdir()) == ["bag_0.mcap", "metadata.yaml"]

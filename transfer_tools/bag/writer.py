@@ -31,7 +31,7 @@ import zstandard
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import (
-    Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, Message, MessageIndex, Metadata,
+    Channel, Chunk, ChunkIndex, DataEnd, Footer, Header, MessageIndex, Metadata,
     MetadataIndex, Schema, Statistics, SummaryOffset,
 )
 
@@ -67,9 +67,12 @@ class _Topic:
     count: int = 0
 
 
+_MESSAGE = struct.Struct("<BQHIQQ")  # opcode, length, channel, sequence, log time, publish time
+
+
 @dataclass
 class _Open:
-    records: RecordBuilder = field(default_factory=RecordBuilder)
+    records: bytearray = field(default_factory=bytearray)  # the chunk's Message records
     index: dict[int, list[tuple[int, int]]] = field(default_factory=dict)
     start: int = 0
     end: int = 0
@@ -228,13 +231,14 @@ class BagWriter:
         else:
             data = self._encode(info.schema, message)
         log_time_ns = int(log_time_ns)
-        record = Message(channel_id=info.channel_id, log_time=log_time_ns, data=data,
-                         publish_time=log_time_ns if publish_time_ns is None
-                         else int(publish_time_ns), sequence=info.count)
-        info.count += 1
         chunk = self._chunk
-        chunk.index.setdefault(info.channel_id, []).append((log_time_ns, chunk.records.count))
-        record.write(chunk.records)
+        chunk.index.setdefault(info.channel_id, []).append((log_time_ns, len(chunk.records)))
+        chunk.records += _MESSAGE.pack(Opcode.MESSAGE, 22 + len(data), info.channel_id,
+                                       info.count & 0xFFFFFFFF, log_time_ns,
+                                       log_time_ns if publish_time_ns is None
+                                       else int(publish_time_ns))
+        chunk.records += data
+        info.count += 1
         chunk.start = log_time_ns if chunk.count == 0 else min(chunk.start, log_time_ns)
         chunk.end = max(chunk.end, log_time_ns)
         chunk.count += 1
@@ -242,7 +246,7 @@ class BagWriter:
         lo, hi = self._times
         self._times = [log_time_ns if lo is None else min(lo, log_time_ns),
                        log_time_ns if hi is None else max(hi, log_time_ns)]
-        if chunk.records.count >= self.params.chunk_size_bytes:
+        if len(chunk.records) >= self.params.chunk_size_bytes:
             self.flush()
 
     def _encode(self, schema: Schema, message: Any) -> bytes:
@@ -264,7 +268,7 @@ class BagWriter:
         if chunk.count == 0 or self.closed:
             return
         self._check_open()
-        raw = chunk.records.end()
+        raw = bytes(chunk.records)
         compressed = self._compressor.compress(raw) if self.params.compression == "zstd" else raw
         record = Chunk(compression="" if self.params.compression == "none" else "zstd",
                        data=compressed, message_start_time=chunk.start,
@@ -430,12 +434,15 @@ class BagWriter:
         if self.closed:
             raise BagError(f"{self.path}: bag already closed")
 
-    def _emit(self, data: bytes) -> None:
+    def _write_all(self, data: bytes) -> None:
         view = memoryview(data)
+        while view:
+            written = self._file.write(view)
+            view = view[written:]
+
+    def _emit(self, data: bytes) -> None:
         try:
-            while view:
-                written = self._file.write(view)
-                view = view[written:]
+            self._write_all(data)
         except OSError as exc:
             self._fail(exc, self.mcap_path)
         self._offset += len(data)
@@ -448,17 +455,29 @@ class BagWriter:
             "file size limit reached" if exc.errno == errno.EFBIG else (exc.strerror or str(exc))
         kept = "nothing kept"
         if not self.atomic and not self.closed:
-            try:
-                self._file.truncate(self._good)
-                self._file.seek(self._good)
-                self._offset = self._good
-                tail = _record(DataEnd(data_section_crc=0)) + self._summary_and_footer()
-                self._file.write(tail)
+            kept = (f"{self._good} bytes kept ({sum(self._flushed.values())} messages in "
+                    "complete chunks); `recover` it")
+            self._offset = self._good
+            self._counts, self._times = dict(self._flushed), list(self._flushed_times)
+            data_end = _record(DataEnd(data_section_crc=0))
+            no_summary = _record(Footer(summary_start=0, summary_offset_start=0,
+                                        summary_crc=0)) + MAGIC
+            for tail in (lambda: data_end + self._summary_and_footer(),
+                         lambda: data_end + no_summary):  # the summary, else a bare ending
+                try:
+                    self._file.truncate(self._good)
+                    self._file.seek(self._good)
+                    self._write_all(tail())
+                except OSError:
+                    continue
                 kept = (f"finished with the {sum(self._flushed.values())} messages of "
                         f"{len(self._chunk_indexes)} complete chunks")
-            except OSError:
-                kept = (f"{self._good} bytes kept ({sum(self._flushed.values())} messages in "
-                        "complete chunks); `recover` it")
+                break
+            else:
+                try:
+                    self._file.truncate(self._good)
+                except OSError:
+                    pass
         self.failed = f"{where}: {what} while writing ({kept})" if full else \
             f"{where}: write failed: {what} ({kept})"
         self.abort()
