@@ -114,7 +114,8 @@ def test_recorder_on_a_full_disk_exits_with_an_error_and_a_readable_bag(procs, p
     if recorder.poll() is None:
         recorder.send_signal(signal.SIGINT)
     assert recorder.wait(60) == 1, err.read_text()
-    errors = [line for line in err.read_text().splitlines() if "error" in line.lower()]
+    # (Fast DDS also complains: the limit applies to its shared-memory files too)
+    errors = [line for line in err.read_text().splitlines() if line.startswith("recorder:")]
     assert len(errors) == 1 and errors[0].startswith("recorder: error: "), errors
     assert "file size limit reached" in errors[0] and "Traceback" not in err.read_text()
     kept = int(re.search(r"finished with the (\d+) messages", errors[0]).group(1))
