@@ -62,7 +62,8 @@ def test_bag_opens_with_mcap_and_rosbags(procs, policy_keepers, tmp_path):
     assert len(set(seen)) == len(seen) == cycles + episodes
     assert counts["/clock"] == cycles and counts["/keepaway/episodes"] == episodes
 
-    with AnyReader([bag]) as reader:
+    assert (tmp_path / "metadata.yaml").is_file()  # the run folder is a rosbag2 bag directory
+    with AnyReader([tmp_path]) as reader:
         by_topic = {c.topic: c for c in reader.connections}
         assert {t: c.msgtype for t, c in by_topic.items()} == EXPECTED
         assert by_topic["/keepaway/keeper_1/state"].msgcount == cycles + episodes
