@@ -49,7 +49,7 @@ def time_writer(root: Path, n: int) -> float:
 
 
 def crash_safety(n: int) -> dict[str, tuple[int, int]]:
-    """Writer -> (messages written, messages recovered after a flip in chunk 1 of a killed file)."""
+    """Writer -> (written, recovered after a flip in chunk 1 of a killed file)."""
     from mcap.writer import CompressionType, Writer
 
     from transfer_tools.bag import BagWriter, WriterParams, recover, schema_text

@@ -84,7 +84,7 @@ def _summary_hints(path: Path) -> tuple[list[int], dict[int, Schema], dict[int, 
     try:
         with open(path, "rb") as f:
             summary = SeekingReader(f, validate_crcs=True).get_summary()
-    except Exception:  # damaged or missing summary: the walk alone finds the chunks  # noqa: BLE001
+    except Exception:  # noqa: BLE001  (damaged or no summary: the walk finds the chunks)
         return [], {}, {}
     if summary is None:
         return [], {}, {}

@@ -38,8 +38,9 @@ def parser() -> Parser:
     p.add_argument("--explore", action="store_true",
                    help="act exploring (default: greedy / NEAT champion)")
     p.add_argument("--seed", type=SEED, default=0, help="game seed")
-    p.add_argument("--out", required=True, help="output bag: a directory (rosbag2 bag) or a .mcap file (new
-                   "unless --force)")
+    p.add_argument("--out", required=True,
+                   help="output bag: a directory (rosbag2 bag) or a .mcap file (new unless "
+                        "--force)")
     add_force(p)
     return p
 
