@@ -7,6 +7,11 @@ others GetOpen for a pass from where it will get the ball. Takers: the taker clo
 holds it when it can kick it; with more than two takers, all but the two closest to the ball
 mark the most open keeper; a taker leaves a ball another taker controls alone, runs at a ball a
 keeper controls, and otherwise intercepts.
+
+The KeepawayParams ut_* switches (on by default) replace these simplified skills by the UT
+players' own (skills.py, KeepawayPlayer.cc): kickTo passes, holdBall, the iterative
+interception and its "fastest teammate", follow-through only while the passer keeps the ball
+kickable on consecutive cycles, and the UT taker policy.
 """
 
 from __future__ import annotations
@@ -19,10 +24,40 @@ from numba import njit
 from keepaway_sim import layout as L
 from keepaway_sim.physics import CMD_NONE, DEG
 from keepaway_sim.referee import kickable
-from keepaway_sim.skills import face_point, get_open, go_to_point, hold_ball, intercept, pass_ball
+from keepaway_sim.skills import (KEEPER_SIDE, TAKER_SIDE, face_point, get_open, go_to_point,
+                                 hold_ball, intercept, pass_ball, ut_ball_after, ut_cycles_to_ball,
+                                 ut_fastest_to_ball, ut_get_open, ut_hold_ball, ut_intercept,
+                                 ut_kick_to, ut_mark_most_open, ut_turn_body_to_point)
 from keepaway_sim.state_vars import sort_by_distance
 
 TAKER_TURN_AT_HELD_BALL = 30.0 * DEG
+
+
+@njit(cache=True)
+def _keeper_pass(i, a, n, m, pos, vel, body, ist, mates, pr, ctype, carg1, carg2):
+    """PassBall(a) by keeper i to its a-th closest teammate (UT kickTo or the simplified kick)."""
+    ball = n + m
+    sort_by_distance(pos, i, 0, n, i, mates)
+    target = mates[a - 1]
+    ist[L.PASSER] = i
+    if pr[L.UT_PASS] > 0.0:
+        # KeepawayPlayer::interpretKeeperAction: directPass(teammate position, PASS_NORMAL)
+        ut_kick_to(i, pos[target, 0], pos[target, 1], pr[L.PASS_END_SPEED], n, m, pos, vel, body,
+                   ctype, carg1, carg2, ball, pr)
+    else:
+        pass_ball(i, target, pos, vel, body, ctype, carg1, carg2, ball, pr)
+    # UT follows through with the action (re-sorting the teammates); else with the target
+    ist[L.PASS_TARGET] = a if pr[L.UT_FOLLOW_THROUGH] > 0.0 else target
+
+
+@njit(cache=True)
+def _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2):
+    """HoldBall by keeper i."""
+    if pr[L.UT_HOLD] > 0.0:
+        ut_hold_ball(i, n, m, pr[L.HOLD_KICK_RATIO], KEEPER_SIDE, pos, vel, body, ctype, carg1,
+                     carg2, n + m, pr)
+    else:
+        hold_ball(i, n, m, pr[L.HOLD_KICK_RATIO], pos, vel, body, ctype, carg1, carg2, n + m, pr)
 
 
 @njit(cache=True)
@@ -37,19 +72,21 @@ def keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
             any_decider = True
             a = actions[i]
             if a <= 0 or a >= n:
-                hold_ball(i, n, m, pr[L.HOLD_KICK_RATIO], pos, vel, body, ctype, carg1, carg2,
-                          ball, pr)
+                _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2)
             else:
-                sort_by_distance(pos, i, 0, n, i, mates)
-                target = mates[a - 1]
-                ist[L.PASSER] = i
-                ist[L.PASS_TARGET] = target
-                pass_ball(i, target, pos, vel, body, ctype, carg1, carg2, ball, pr)
+                _keeper_pass(i, a, n, m, pos, vel, body, ist, mates, pr, ctype, carg1, carg2)
             ist[L.LAST_DEC + i] = ist[L.CYCLE]
     p = ist[L.PASSER]
     if p >= 0 and ctype[p] == CMD_NONE and kickable(pos, p, ball, pr):
-        pass_ball(p, ist[L.PASS_TARGET], pos, vel, body, ctype, carg1, carg2, ball, pr)
+        if pr[L.UT_FOLLOW_THROUGH] > 0.0:
+            _keeper_pass(p, ist[L.PASS_TARGET], n, m, pos, vel, body, ist, mates, pr, ctype,
+                         carg1, carg2)
+        else:
+            pass_ball(p, ist[L.PASS_TARGET], pos, vel, body, ctype, carg1, carg2, ball, pr)
         any_decider = True
+    if pr[L.UT_INTERCEPT] > 0.0:
+        _ut_keepers_without_ball(pos, vel, body, ist, n, m, pr, ctype, carg1, carg2)
+        return
     chaser = -1
     fx = pos[ball, 0]  # where the next pass will come from
     fy = pos[ball, 1]
@@ -71,7 +108,39 @@ def keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
             if not go_to_point(i, fx, fy, 0.3, pos, vel, body, ctype, carg1, carg2, pr):
                 face_point(i, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
         else:
-            get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
+            _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
+
+
+@njit(cache=True)
+def _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr):
+    if pr[L.UT_MOVE] > 0.0:
+        ut_get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
+    else:
+        get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
+
+
+@njit(cache=True)
+def _ut_keepers_without_ball(pos, vel, body, ist, n, m, pr, ctype, carg1, carg2):
+    """_ut_keeper_without_ball for every keeper without a command yet."""
+    dec = L.LAST_DEC + n
+    for i in range(n):
+        if ctype[i] == CMD_NONE and ist[dec + i] != 1:
+            _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2)
+
+
+@njit(cache=True)
+def _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2):
+    """KeepawayPlayer::keeper without the ball, from the world keeper i acts on: it predicts
+    which keeper reaches the ball first (itself simulated in full); if itself, it intercepts,
+    else it gets open for a pass from where the fastest will get the ball (keeperSupport)."""
+    ball = n + m
+    fastest, _ = ut_fastest_to_ball(0, n, i, pos, vel, body, ball, pr)
+    if fastest == i:
+        ut_intercept(i, KEEPER_SIDE, pos, vel, body, ctype, carg1, carg2, ball, pr)
+        return
+    c = 101 if fastest < 0 else ut_cycles_to_ball(fastest, pos, vel, body, ball, pr)
+    fx, fy = ut_ball_after(c, pos, vel, ball, pr)
+    _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
 
 
 @njit(cache=True)
@@ -94,6 +163,9 @@ def most_open_keeper(pos, n, m, exclude):
 @njit(cache=True)
 def taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
     """Commands of all takers (module docstring)."""
+    if pr[L.UT_TAKERS] > 0.0:
+        _ut_taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
+        return
     ball = n + m
     order = np.empty(m, dtype=np.int64)
     sort_by_distance(pos, ball, n, m, -1, order)
@@ -114,8 +186,7 @@ def taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
     for rank in range(m):
         j = order[rank]
         if rank == 0 and kickable(pos, j, ball, pr):
-            hold_ball(j, 0, n, pr[L.TAKER_HOLD_KICK_RATIO], pos, vel, body, ctype, carg1, carg2,
-                      ball, pr)
+            _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball)
         elif rank >= n_int and n > 1:
             if marked == -2:
                 marked = most_open_keeper(pos, n, m, near)
@@ -135,6 +206,69 @@ def taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
                                carg2, pr, TAKER_TURN_AT_HELD_BALL):
                 face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
         else:
-            t, x, y = intercept(j, pos, vel, body, ball, pr)
-            if not go_to_point(j, x, y, 0.3, pos, vel, body, ctype, carg1, carg2, pr):
-                face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
+            _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball)
+
+
+@njit(cache=True)
+def _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
+    """holdBall(0.3) by taker j."""
+    if pr[L.UT_HOLD] > 0.0:
+        ut_hold_ball(j, 0, n, pr[L.TAKER_HOLD_KICK_RATIO], TAKER_SIDE, pos, vel, body, ctype,
+                     carg1, carg2, ball, pr)
+    else:
+        hold_ball(j, 0, n, pr[L.TAKER_HOLD_KICK_RATIO], pos, vel, body, ctype, carg1, carg2,
+                  ball, pr)
+
+
+@njit(cache=True)
+def _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball):
+    """intercept(false) by taker j."""
+    if pr[L.UT_INTERCEPT] > 0.0:
+        ut_intercept(j, TAKER_SIDE, pos, vel, body, ctype, carg1, carg2, ball, pr)
+    else:
+        t, x, y = intercept(j, pos, vel, body, ball, pr)
+        if not go_to_point(j, x, y, 0.3, pos, vel, body, ctype, carg1, carg2, pr):
+            face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
+
+
+@njit(cache=True)
+def _ut_taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
+    """KeepawayPlayer::taker for every taker (_ut_taker)."""
+    for j in range(n, n + m):
+        _ut_taker(j, pos, vel, body, n, m, pr, ctype, carg1, carg2)
+
+
+@njit(cache=True)
+def _ut_taker(j, pos, vel, body, n, m, pr, ctype, carg1, carg2):
+    """KeepawayPlayer::taker for taker j, from the world (pos, vel, body) it acts on: the taker
+    closest to the ball holds it when kickable; with more than n_interceptors takers, the ones
+    not among the closest to the ball mark the most open keeper (by the pass-lane cone from the
+    fastest keeper); a taker faces a ball another taker controls as the closest player to it;
+    otherwise it intercepts."""
+    ball = n + m
+    order = np.empty(m, dtype=np.int64)
+    sort_by_distance(pos, ball, n, m, -1, order)
+    rank = 0
+    while order[rank] != j:
+        rank += 1
+    n_int = int(pr[L.N_INTERCEPTORS])
+    if rank == 0 and kickable(pos, j, ball, pr):
+        _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball)
+        return
+    if m > n_int and rank >= n_int:
+        with_ball, _ = ut_fastest_to_ball(0, n, -1, pos, vel, body, ball, pr)
+        ut_mark_most_open(j, max(with_ball, 0), n, m, TAKER_SIDE, pos, vel, body, ctype, carg1,
+                          carg2, pr)
+        return
+    closest = 0  # the closest player of all to the ball
+    best = 1e18
+    for q in range(n + m):
+        d = (pos[q, 0] - pos[ball, 0]) ** 2 + (pos[q, 1] - pos[ball, 1]) ** 2
+        if d < best:
+            best = d
+            closest = q
+    if closest >= n and closest != j and kickable(pos, closest, ball, pr):
+        ut_turn_body_to_point(j, pos[ball, 0] + vel[ball, 0], pos[ball, 1] + vel[ball, 1], 1,
+                              pos, vel, body, ctype, carg1, carg2, pr)
+    else:
+        _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball)

@@ -47,13 +47,23 @@ HOLD_STILL_DIST = 36
 # derived / task
 KICKABLE_DIST = 37
 HALF_REGION = 38
-N_PARAMS = 39
+# UT Keepaway skill switches and PlayerSettings constants (params.KeepawayParams)
+UT_PASS = 39
+UT_HOLD = 40
+UT_MOVE = 41
+UT_INTERCEPT = 42
+UT_FOLLOW_THROUGH = 43
+UT_TAKERS = 44
+WHEN_TO_TURN_DEG = 45
+WHEN_TO_KICK = 46
+WHEN_TO_INTERCEPT = 47
+N_PARAMS = 48
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode
 TAKE_COUNT = 1     # consecutive cycles a taker has had the ball kickable
 PASSER = 2         # keeper following a pass through, -1 if none
-PASS_TARGET = 3    # its target keeper, -1 if none
+PASS_TARGET = 3    # its target keeper (UT follow-through: the pass action k), -1 if none
 DONE = 4           # 1 once the episode ended
 END_REASON = 5     # END_NONE / END_BALL_OUT / END_TAKEN
 EPISODE = 6        # episode index (0 = first)

@@ -8,7 +8,7 @@ and the UT Austin Keepaway framework (Stone, Sutton, Kuhlmann 2005), as collecte
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
@@ -118,6 +118,38 @@ class KeepawayParams:
     """Keepers beyond the third start uniformly within +-this of the centre, per axis (m)."""
     reset_ball_inset: float = 4.0
     """The ball starts this far in from the first keeper corner, per axis (m)."""
+    # Skills as the UT Keepaway players do them (tjpalmer/keepaway player/BasicPlayer.cc,
+    # WorldModelPredict.cc, KeepawayPlayer.cc); each switch False restores the simplified skill.
+    ut_pass: bool = True
+    """PassBall by BasicPlayer::kickTo: speed from the ball's geometric decay, a repositioning
+    kick (kickBallCloseToBody) or freeze when one kick cannot reach it. False: one capped kick."""
+    ut_hold: bool = True
+    """HoldBall as BasicPlayer::holdBall (stay-still check, turn to the opponent goal, else
+    kickBallCloseToBody). False: the simplified hold (freeze when unreachable, face the centre)."""
+    ut_move: bool = True
+    """Moves as BasicPlayer::moveToPos / directTowards / dashToPoint (turn when the body is more
+    than when_to_turn_deg off, WorldModel::getPowerForDash, negative dashes to stop or go back)
+    and GetOpen's pass-lane cone as WorldModel::getNrInSetInCone. False: the simplified mover."""
+    ut_intercept: bool = True
+    """Interception and "who is fastest" by the UT iterative prediction
+    (WorldModel::predictCommandToInterceptBall, predictNrCyclesToPoint: turns and dashes
+    simulated). False: steady dash speed from the first cycle plus one turn."""
+    ut_follow_through: bool = True
+    """A passer repeats its pass only while the ball stays kickable on consecutive cycles
+    (KeepawayPlayer::keeperWithBall); the pass goes to the k-th closest teammate again.
+    False: the passer follows through until another player can kick."""
+    ut_takers: bool = True
+    """Takers as KeepawayPlayer::taker: markers mark the keeper with the fewest takers in the
+    pass-lane cone from the fastest keeper (BasicPlayer::markMostOpenOpponent); no run at a
+    held ball. False: mark the keeper farthest from any taker; run at a ball a keeper holds."""
+    when_to_turn_deg: float = 7.0
+    """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
+    when_to_kick: float = 0.85
+    """PlayerSettings player_when_to_kick: kickTo shoots an out-of-reach pass anyway when the ball
+    gains this share of ball_accel_max; it freezes the ball when the kick rate exceeds this share
+    of kick_power_rate; else it repositions the ball."""
+    when_to_intercept: int = 30
+    """PlayerSettings player_when_to_intercept: cycles looked ahead when intercepting."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -130,6 +162,16 @@ class KeepawayParams:
         if self.getopen_border >= 0.5:
             raise ValueError(f"KeepawayParams.getopen_border must be < 0.5, got "
                              f"{self.getopen_border!r}")
+
+
+UT_SKILL_SWITCHES = ("ut_pass", "ut_hold", "ut_move", "ut_intercept", "ut_follow_through",
+                     "ut_takers")
+"""KeepawayParams switches of the UT skills (issue 11 item 5), for ablations."""
+
+
+def simple_skills(keepaway: KeepawayParams | None = None) -> KeepawayParams:
+    """``keepaway`` (default KeepawayParams()) with every UT skill switch off."""
+    return replace(keepaway or KeepawayParams(), **{f: False for f in UT_SKILL_SWITCHES})
 
 
 def pack_params(task: TaskConfig, server: ServerParams | None = None,

@@ -101,11 +101,18 @@ def referee_check(pos, ist, n, m, pr):
 
 @njit(cache=True)
 def update_control(pos, ist, n, m, pr):
-    """End a pass follow-through once another player can kick; mark the keepers that decide."""
+    """End a pass follow-through (ut_follow_through: once the passer cannot kick; else once
+    another player can); mark the keepers that decide."""
     ball = n + m
     dec = L.LAST_DEC + n
     p = ist[L.PASSER]
-    if p >= 0:
+    if p >= 0 and pr[L.UT_FOLLOW_THROUGH] > 0.0:
+        # KeepawayPlayer::keeperWithBall: the pass is repeated only in a cycle right after one;
+        # a passer that loses the ball for a cycle decides afresh when it gets it back
+        if not kickable(pos, p, ball, pr):
+            ist[L.PASSER] = -1
+            ist[L.PASS_TARGET] = -1
+    elif p >= 0:
         for j in range(n + m):
             if j != p and kickable(pos, j, ball, pr):
                 ist[L.PASSER] = -1

@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from keepaway_sim import layout as L
-from keepaway_sim.physics import CMD_DASH, CMD_KICK, CMD_TURN, DEG, clamp, kick_rate, norm_angle
+from keepaway_sim.physics import (CMD_DASH, CMD_KICK, CMD_NONE, CMD_TURN, DEG, clamp, kick_rate,
+                                   norm_angle)
 
 INTERCEPT_HORIZON = 60  # cycles looked ahead when predicting where a player meets the ball
 MIN_TURN_THRESHOLD = 12.0 * DEG  # body error below which a player dashes instead of turning
@@ -263,3 +265,697 @@ def get_open(i, n, m, bx, by, pos, vel, body, ctype, carg1, carg2, pr):
     if math.sqrt(dx * dx + dy * dy) < pr[L.GETOPEN_STAY] or not go_to_point(
             i, tx, ty, 0.5, pos, vel, body, ctype, carg1, carg2, pr):
         face_point(i, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
+
+
+# ---------------------------------------------------------------------------------------------
+# Skills as the UT Keepaway players do them. Sources (tjpalmer/keepaway, player/):
+# BasicPlayer.cc (kickTo, accelerateBallToVelocity, kickBallCloseToBody, freezeBall, holdBall,
+# turnBodyToPoint, dashToPoint, moveToPos, directTowards, intercept, markMostOpenOpponent, mark,
+# getOpenForPassFromInRectangle), WorldModelPredict.cc (predictStateAfterDash/Turn,
+# predictCommandTurnTowards, predictCommandToMoveToPos, predictNrCyclesToPoint,
+# predictNrCyclesForDistance, predictNrCyclesToObject, predictCommandToInterceptBall),
+# WorldModelHighLevel.cc (createInterceptFeatures, getNrInSetInCone), WorldModel.cc
+# (getPowerForDash, getAngleForTurn, getKickSpeedToTravel, getMarkingPosition), PlayerSettings.cc
+# (KeepawayParams.when_to_*). UvA plays every team left to right: the takers (right side) see
+# the field rotated by 180 degrees, so their "angle 0" and "opponent goal" are mirrored (side).
+# Constants written inline in those functions are named here.
+# ---------------------------------------------------------------------------------------------
+
+KEEPER_SIDE = 1.0
+TAKER_SIDE = -1.0
+PITCH_HALF_LENGTH = 52.5     # UvA SoccerTypes.h PITCH_LENGTH / 2 (opponent goal x)
+PITCH_HALF_WIDTH = 34.0      # PITCH_WIDTH / 2
+KICK_CLOSE_RATIO = 0.16      # kickBallCloseToBody's default dKickRatio (BasicPlayer.h)
+KICK_TO_POWER_SLACK = 1.05   # kickTo: shoot if the power needed is <= 1.05 max (or 1.30 ...)
+KICK_TO_POWER_OPP = 1.30     # ... when an opponent is within KICK_TO_OPP_DIST of the ball
+KICK_TO_OPP_DIST = 2.0
+HOLD_STAY_KICKABLE = 0.85    # holdBall: the turn keeps the ball within 0.85 kickable distance
+FREEZE_KEEP = 0.8            # freezeBall: the stopped ball stays within 0.8 kickable distance
+FREEZE_PULL = 0.7            # ... else pull it to 0.7 kickable distance
+MOVE_DIST_BACK = 2.5         # predictCommandToMoveToPos default dDistBack (m)
+TURN_BACK_CHECK = 0.9        # predictCommandTurnTowards: "intercept with back" line distance
+CYCLES_TURN_ANGLE = 20.0 * DEG  # predictNrCyclesToPoint: count turn-like backward dashes
+INTERCEPT_STAY = 0.5         # predictCommandToInterceptBall: already there, do not move (m)
+INTERCEPT_EXTRA = 20         # ... look this many cycles past the first reachable point
+MARK_CONE = 0.3              # markMostOpenOpponent / leastCongestedPoint cone width
+MARK_SHIFT = 1.0             # BasicPlayer::getMarkingPosition: 1 m toward the own goal line
+MARK_TURN_DIST = 2.0         # mark(): within this of the mark, turn 80 degrees off the keeper
+MARK_TURN_ANGLE = 80.0 * DEG
+MARK_MOVE_TURN = 25.0 * DEG  # mark(): moveToPos(posMark, 25, 3.0)
+MARK_MOVE_BACK = 3.0
+GETOPEN_BUFFER = 1.5         # getOpenForPassFromInRectangle: stay within 1.5 m of the point
+MAX_TEAMMATES = 11
+EPS = 0.0001                 # UvA EPSILON
+
+
+@njit(cache=True)
+def ut_dash_state(power, px, py, vx, vy, direction, pr):
+    """predictStateAfterDash: (x, y, vx, vy) after a noise-free dash of ``power``."""
+    a = power * pr[L.DASH_POWER_RATE] * pr[L.EFFORT]
+    vx += a * math.cos(direction)
+    vy += a * math.sin(direction)
+    s = math.sqrt(vx * vx + vy * vy)
+    if s > pr[L.PLAYER_SPEED_MAX]:
+        vx *= pr[L.PLAYER_SPEED_MAX] / s
+        vy *= pr[L.PLAYER_SPEED_MAX] / s
+    px += vx
+    py += vy
+    return px, py, vx * pr[L.PLAYER_DECAY], vy * pr[L.PLAYER_DECAY]
+
+
+@njit(cache=True)
+def ut_angle_for_turn(ang, speed, pr):
+    """getAngleForTurn: turn moment (degrees) that turns the body by ``ang`` (rad)."""
+    return clamp(ang / DEG * (1.0 + pr[L.INERTIA_MOMENT] * speed), pr[L.MIN_MOMENT],
+                 pr[L.MAX_MOMENT])
+
+
+@njit(cache=True)
+def ut_turn_state(moment, px, py, vx, vy, b, pr):
+    """predictStateAfterTurn: (x, y, vx, vy, body) after turn(moment) (then rolling)."""
+    b = norm_angle(b + moment * DEG / (1.0 + pr[L.INERTIA_MOMENT] * math.sqrt(vx * vx + vy * vy)))
+    px, py, vx, vy = ut_dash_state(0.0, px, py, vx, vy, b, pr)
+    return px, py, vx, vy, b
+
+
+@njit(cache=True)
+def ut_apply(ct, arg, px, py, vx, vy, b, pr):
+    """predictStateAfterCommand for a dash or turn (anything else: rolling)."""
+    if ct == CMD_TURN:
+        return ut_turn_state(arg, px, py, vx, vy, b, pr)
+    power = arg if ct == CMD_DASH else 0.0
+    px, py, vx, vy = ut_dash_state(power, px, py, vx, vy, b, pr)
+    return px, py, vx, vy, b
+
+
+@njit(cache=True)
+def ut_power_for_dash(rx, ry, b, vx, vy, cycles, pr):
+    """getPowerForDash: power to cover the body-axis part of (rx, ry) in ``cycles`` cycles.
+
+    Negative when the point lies behind or the player would overshoot (UT dashes backwards).
+    """
+    c = math.cos(b)
+    s = math.sin(b)
+    d = rx * c + ry * s
+    if cycles <= 0:
+        cycles = 1
+    r = pr[L.PLAYER_DECAY]
+    acc = d * (1.0 - r) / (1.0 - r ** cycles)
+    if acc > pr[L.PLAYER_SPEED_MAX]:
+        acc = pr[L.PLAYER_SPEED_MAX]
+    acc -= vx * c + vy * s
+    return clamp(acc / (pr[L.DASH_POWER_RATE] * pr[L.EFFORT]), pr[L.MIN_POWER], pr[L.MAX_POWER])
+
+
+@njit(cache=True)
+def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
+    """predictCommandTurnTowards: (True, moment) of the first turn toward (tx, ty), or (False, 0).
+
+    Turns while the point lies more than 0.9/2/3 kickable distances (by distance) off the body
+    line through the rolled-out position, or lies behind farther than dist_back; at most 5.
+    """
+    qx = px
+    qy = py
+    qvx = vx
+    qvy = vy
+    for _ in range(min(cycles, 4)):
+        qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, b, pr)
+    kick = pr[L.KICKABLE_DIST]
+    d_now = math.sqrt((tx - px) ** 2 + (ty - py) ** 2)
+    # (the UT code's first "> 30 -> 4.0" case is overwritten by the "> 20" case)
+    ratio = 3.0 if d_now > 20.0 else (2.0 if d_now > 10.0 else 0.90)
+    dx = tx - qx
+    dy = ty - qy
+    d_pred = math.sqrt(dx * dx + dy * dy)
+    ang_dir = math.atan2(dy, dx)
+    line = abs(dx * math.sin(b) - dy * math.cos(b))
+    ang_to = norm_angle(ang_dir - b)
+    ang_to0 = ang_to  # UT's angTmp is 180 unless angTo is exactly 0 (operator precedence)
+    sx = px
+    sy = py
+    svx = vx
+    svy = vy
+    sb = b
+    turn = 0
+    first = 0.0
+    while ((line > ratio * kick or (d_pred > dist_back and abs(ang_to) > 0.5 * math.pi))
+           and turn < 5 and ang_to0 != 0.0):
+        moment = ut_angle_for_turn(norm_angle(ang_dir - sb), math.sqrt(svx * svx + svy * svy),
+                                   pr)
+        if turn == 0:
+            first = moment
+        sx, sy, svx, svy, sb = ut_turn_state(moment, sx, sy, svx, svy, sb, pr)
+        line = abs(dx * math.sin(sb) - dy * math.cos(sb))
+        ang_to = norm_angle(ang_dir - sb)
+        turn += 1
+    if turn > 1 and cycles < 4 and d_pred < dist_back:
+        moment = ut_angle_for_turn(norm_angle(ang_dir + math.pi - b),
+                                   math.sqrt(vx * vx + vy * vy), pr)
+        sx, sy, svx, svy, sb = ut_turn_state(moment, px, py, vx, vy, b, pr)
+        if abs(dx * math.sin(sb) - dy * math.cos(sb)) < TURN_BACK_CHECK * kick:
+            return True, moment  # turn around and intercept with the back
+    return turn > 0, first
+
+
+@njit(cache=True)
+def ut_move_command(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
+    """predictCommandToMoveToPos: (CMD_TURN, moment) or (CMD_DASH, power) toward (tx, ty)."""
+    turn, moment = ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr)
+    if turn:
+        return CMD_TURN, moment
+    return CMD_DASH, ut_power_for_dash(tx - px, ty - py, b, vx, vy, cycles, pr)
+
+
+@njit(cache=True)
+def ut_cycles_for_distance(dist, speed, pr):
+    """predictNrCyclesForDistance: full-power dashes (from ``speed``) to come within kickable."""
+    prev = -1.0
+    c = 0
+    kick = pr[L.KICKABLE_DIST]
+    while dist > kick and (abs(speed - prev) > EPS or speed < 0.3) and c < 40:
+        prev = speed
+        speed = min(speed + pr[L.MAX_POWER] * pr[L.DASH_POWER_RATE], pr[L.PLAYER_SPEED_MAX])
+        dist = max(0.0, dist - speed)
+        speed *= pr[L.PLAYER_DECAY]
+        c += 1
+    speed /= pr[L.PLAYER_DECAY]
+    if dist > kick:
+        c += int(math.ceil((dist - kick) / speed))
+    return max(0, c)
+
+
+@njit(cache=True)
+def ut_cycles_to_point(k, tx, ty, own, pos, vel, body, pr):
+    """predictNrCyclesToPoint: cycles player k needs to come within kickable of (tx, ty).
+
+    Turns (and turn-like backward dashes) are simulated; then the agent itself (own) simulates
+    every move, another player is credited full-power dashes (ut_cycles_for_distance).
+    """
+    kick = pr[L.KICKABLE_DIST]
+    px = pos[k, 0]
+    py = pos[k, 1]
+    if math.sqrt((tx - px) ** 2 + (ty - py) ** 2) < kick:
+        return 0
+    ang_des = math.atan2(ty - py, tx - px)
+    vx = vel[k, 0]
+    vy = vel[k, 1]
+    b = body[k]
+    c = 0
+    ct, arg = ut_move_command(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
+    while (ct == CMD_TURN or (abs(norm_angle(b - ang_des)) > CYCLES_TURN_ANGLE
+                              and ct == CMD_DASH and arg < 0.0)) and c < 50:
+        c += 1
+        px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
+        if math.sqrt((tx - px) ** 2 + (ty - py) ** 2) < kick:
+            return c
+        ct, arg = ut_move_command(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
+    if not own:
+        dv = vx * math.cos(b) + vy * math.sin(b)
+        return c + ut_cycles_for_distance(math.sqrt((px - tx) ** 2 + (py - ty) ** 2), dv, pr)
+    guard = 0
+    while math.sqrt((tx - px) ** 2 + (ty - py) ** 2) > kick and guard < 100:
+        ct, arg = ut_move_command(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
+        px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
+        c += 1
+        guard += 1
+    return c
+
+
+@njit(cache=True)
+def ut_ball_after(t, pos, vel, ball, pr):
+    """predictPosAfterNrCycles(OBJECT_BALL, t): noise-free rolling ball position."""
+    d = pr[L.BALL_DECAY]
+    f = (1.0 - d ** t) / (1.0 - d)
+    return pos[ball, 0] + vel[ball, 0] * f, pos[ball, 1] + vel[ball, 1] * f
+
+
+@njit(cache=True)
+def ut_in_field(x, y):
+    """WorldModel::isInField: inside the 105 m x 68 m pitch."""
+    return abs(x) < PITCH_HALF_LENGTH and abs(y) < PITCH_HALF_WIDTH
+
+
+@njit(cache=True)
+def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
+    """(player, cycles): who of first..first+count-1 reaches the ball first (createInterceptFeatures).
+
+    For each future ball position t = 0, 1, .. (when_to_intercept), every player whose straight
+    distance allows it is predicted (ut_cycles_to_point; ``own`` is the viewer, which simulates
+    itself); the first t that someone reaches wins, ties to the lower index. (-1, 100) if nobody.
+    Simplification: UT stops looking for teammates once an opponent has been found faster.
+    """
+    smax = pr[L.PLAYER_SPEED_MAX]
+    best_k = -1
+    for t in range(int(pr[L.WHEN_TO_INTERCEPT]) + 1):
+        x, y = ut_ball_after(t, pos, vel, ball, pr)
+        mint = 100
+        kt = -1
+        for k in range(first, first + count):
+            if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / smax < t + 1:
+                c = ut_cycles_to_point(k, x, y, k == own, pos, vel, body, pr)
+                if c < mint:
+                    mint = c
+                    kt = k
+        if kt >= 0:
+            best_k = kt
+        if mint <= t:
+            return kt, t
+    return best_k, 100
+
+
+@njit(cache=True)
+def ut_cycles_to_ball(k, pos, vel, body, ball, pr):
+    """predictNrCyclesToObject(k, ball) for a player other than the viewer (101: too far)."""
+    bx = pos[ball, 0]
+    by = pos[ball, 1]
+    if math.sqrt((pos[k, 0] - bx) ** 2 + (pos[k, 1] - by) ** 2) > 40.0:
+        return 101
+    if math.sqrt(vel[ball, 0] ** 2 + vel[ball, 1] ** 2) < 0.01:
+        return ut_cycles_to_point(k, bx, by, False, pos, vel, body, pr)
+    c = 0
+    to_obj = 100
+    x = 0.0
+    y = 0.0
+    xp = -1000.0  # UvA UnknownDoubleValue
+    yp = -1000.0
+    limit = int(pr[L.WHEN_TO_INTERCEPT])
+    while c <= to_obj and c < limit and math.sqrt((x - xp) ** 2 + (y - yp) ** 2) > EPS:
+        c += 1
+        xp = x
+        yp = y
+        x, y = ut_ball_after(c, pos, vel, ball, pr)
+        if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / pr[L.PLAYER_SPEED_MAX] < c + 1:
+            to_obj = ut_cycles_to_point(k, x, y, False, pos, vel, body, pr)
+    return to_obj
+
+
+@njit(cache=True)
+def ut_turn_body_to_point(i, tx, ty, cycles, pos, vel, body, ctype, carg1, carg2, pr):
+    """turnBodyToPoint: turn toward (tx, ty) as seen from the position ``cycles`` ahead."""
+    px = pos[i, 0]
+    py = pos[i, 1]
+    vx = vel[i, 0]
+    vy = vel[i, 1]
+    for _ in range(cycles):
+        px, py, vx, vy = ut_dash_state(0.0, px, py, vx, vy, body[i], pr)
+    ang = norm_angle(math.atan2(ty - py, tx - px) - body[i])
+    ctype[i] = CMD_TURN
+    carg1[i] = ut_angle_for_turn(ang, math.sqrt(vel[i, 0] ** 2 + vel[i, 1] ** 2), pr)
+    carg2[i] = 0.0
+
+
+@njit(cache=True)
+def ut_dash_to_point(i, tx, ty, cycles, pos, vel, body, ctype, carg1, carg2, pr):
+    """dashToPoint: dash with getPowerForDash toward (tx, ty) (negative: backwards / brake)."""
+    ctype[i] = CMD_DASH
+    carg1[i] = ut_power_for_dash(tx - pos[i, 0], ty - pos[i, 1], body[i], vel[i, 0], vel[i, 1],
+                                 cycles, pr)
+    carg2[i] = 0.0
+
+
+@njit(cache=True)
+def ut_move_to_pos(i, tx, ty, when_turn, dist_back, pos, vel, body, ctype, carg1, carg2, pr):
+    """moveToPos (bMoveBack false): dash if the target lies within ``when_turn`` of the body
+    (or of its back, closer than dist_back) seen from the rolled-out position, else
+    directTowards: up to 5 simulated turns; 1-2 needed -> turn now, more -> stop first."""
+    px = pos[i, 0]
+    py = pos[i, 1]
+    vx = vel[i, 0]
+    vy = vel[i, 1]
+    b = body[i]
+    k = 1.0 / (1.0 - pr[L.PLAYER_DECAY])  # predictFinalAgentPos
+    fx = px + vx * k
+    fy = py + vy * k
+    ang_dir = math.atan2(ty - fy, tx - fx)
+    ang = norm_angle(ang_dir - b)
+    back = norm_angle(ang + math.pi)
+    d = math.sqrt((tx - px) ** 2 + (ty - py) ** 2)
+    if abs(ang) < when_turn or (abs(back) < when_turn and d < dist_back):
+        ut_dash_to_point(i, tx, ty, 1, pos, vel, body, ctype, carg1, carg2, pr)
+        return
+    turns = 0
+    while abs(ang) > when_turn and turns < 5:
+        turns += 1
+        moment = ut_angle_for_turn(ang, math.sqrt(vx * vx + vy * vy), pr)
+        px, py, vx, vy, b = ut_turn_state(moment, px, py, vx, vy, b, pr)
+        ang = norm_angle(ang_dir - b)
+    if turns == 0:
+        return  # UT: CMD_ILLEGAL (nothing sent)
+    if turns <= 2:
+        ut_turn_body_to_point(i, tx, ty, 2, pos, vel, body, ctype, carg1, carg2, pr)
+    else:
+        ut_dash_to_point(i, pos[i, 0], pos[i, 1], 1, pos, vel, body, ctype, carg1, carg2, pr)
+
+
+@njit(cache=True)
+def ut_intercept(i, side, pos, vel, body, ctype, carg1, carg2, n_players, pr):
+    """intercept(false) via predictCommandToInterceptBall: move to the first ball position player
+    i can reach, its moves simulated cycle by cycle (predictCommandToMoveToPos).
+
+    Not modelled: interceptClose (UT's special 1-2 cycle approach, used when the ball is reached
+    in under 3 cycles) and the hysteresis toward the previous cycle's interception point.
+    Returns the interception cycles.
+    """
+    ball = n_players
+    kick = pr[L.KICKABLE_DIST]
+    smax = pr[L.PLAYER_SPEED_MAX]
+    limit = int(pr[L.WHEN_TO_INTERCEPT])
+    first = 100
+    t = 0
+    bx = 0.0
+    by = 0.0
+    while t <= limit and t <= first + INTERCEPT_EXTRA and ut_in_field(bx, by):
+        bx, by = ut_ball_after(t, pos, vel, ball, pr)
+        qx = pos[i, 0]
+        qy = pos[i, 1]
+        qvx = vel[i, 0]
+        qvy = vel[i, 1]
+        for _ in range(min(t, 4)):
+            qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, body[i], pr)
+        if (math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) / smax > t + kick
+                or not ut_in_field(bx, by)):
+            t += 1
+            continue
+        px = pos[i, 0]
+        py = pos[i, 1]
+        vx = vel[i, 0]
+        vy = vel[i, 1]
+        b = body[i]
+        for s in range(t):
+            ct, arg = ut_move_command(bx, by, t - s, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
+            px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
+        if math.sqrt((px - bx) ** 2 + (py - by) ** 2) < kick:
+            first = t
+            break  # without the old-point hysteresis the first reachable point is chosen
+        t += 1
+    bx, by = ut_ball_after(first, pos, vel, ball, pr)
+    qx = pos[i, 0]
+    qy = pos[i, 1]
+    qvx = vel[i, 0]
+    qvy = vel[i, 1]
+    for _ in range(min(first, 4)):
+        qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, body[i], pr)
+    if math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) < INTERCEPT_STAY:
+        # CMD_ILLEGAL -> intercept() turns to the (own frame's) angle 0
+        a0 = 0.0 if side > 0.0 else math.pi
+        ut_turn_body_to_point(i, pos[i, 0] + math.cos(a0), pos[i, 1] + math.sin(a0), 1, pos, vel,
+                              body, ctype, carg1, carg2, pr)
+    else:
+        ct, arg = ut_move_command(bx, by, first, MOVE_DIST_BACK, pos[i, 0], pos[i, 1], vel[i, 0],
+                                  vel[i, 1], body[i], pr)
+        ctype[i] = ct
+        carg1[i] = arg
+        carg2[i] = 0.0
+    return first
+
+
+@njit(cache=True)
+def ut_kick(i, power, ang, ctype, carg1, carg2):
+    """Kick command: power, direction ``ang`` (rad, relative to the body)."""
+    ctype[i] = CMD_KICK
+    carg1[i] = power
+    carg2[i] = norm_angle(ang) / DEG
+
+
+@njit(cache=True)
+def ut_accelerate_ball_to_velocity(i, vdx, vdy, pos, vel, body, ctype, carg1, carg2, n_players,
+                                   pr):
+    """accelerateBallToVelocity: give the ball velocity (vdx, vdy); if one kick cannot, kick at
+    full power so that the ball moves along (vdx, vdy), slower."""
+    ball = n_players
+    rate = kick_rate(pos[i, 0], pos[i, 1], body[i], pos[ball, 0], pos[ball, 1], pr)
+    if rate <= 0.0:
+        return
+    ax = vdx - vel[ball, 0]
+    ay = vdy - vel[ball, 1]
+    a = math.sqrt(ax * ax + ay * ay)
+    if a < pr[L.BALL_ACCEL_MAX] and a / rate <= pr[L.MAX_POWER]:
+        ut_kick(i, a / rate, math.atan2(ay, ax) - body[i], ctype, carg1, carg2)
+        return
+    s = rate * pr[L.MAX_POWER]
+    dv = math.atan2(vdy, vdx)
+    tmp = -vel[ball, 0] * math.sin(dv) + vel[ball, 1] * math.cos(dv)  # ball velocity across
+    ut_kick(i, pr[L.MAX_POWER], dv - math.asin(clamp(tmp / s, -1.0, 1.0)) - body[i], ctype,
+            carg1, carg2)
+
+
+@njit(cache=True)
+def ut_freeze_ball(i, pos, vel, body, ctype, carg1, carg2, n_players, pr):
+    """freezeBall: kick against the ball's velocity; if the stopped ball would not stay within
+    0.8 kickable distance of the agent's next position, pull it in to 0.7 instead."""
+    ball = n_players
+    rate = kick_rate(pos[i, 0], pos[i, 1], body[i], pos[ball, 0], pos[ball, 1], pr)
+    if rate <= 0.0:
+        return
+    qx, qy, _, _ = ut_dash_state(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], body[i], pr)
+    bvx = vel[ball, 0]
+    bvy = vel[ball, 1]
+    power = min(math.sqrt(bvx * bvx + bvy * bvy) / rate, pr[L.MAX_POWER])
+    ang_deg = norm_angle(math.atan2(bvy, bvx) + math.pi - body[i]) / DEG
+    # predictBallInfoAfterCommand truncates power and angle to integers
+    g = float(int(ang_deg)) * DEG + body[i]
+    nvx = bvx + rate * float(int(power)) * math.cos(g)
+    nvy = bvy + rate * float(int(power)) * math.sin(g)
+    sp = math.sqrt(nvx * nvx + nvy * nvy)
+    if sp > pr[L.BALL_SPEED_MAX]:
+        nvx *= pr[L.BALL_SPEED_MAX] / sp
+        nvy *= pr[L.BALL_SPEED_MAX] / sp
+    nbx = pos[ball, 0] + nvx
+    nby = pos[ball, 1] + nvy
+    kick = pr[L.KICKABLE_DIST]
+    if math.sqrt((nbx - qx) ** 2 + (nby - qy) ** 2) < FREEZE_KEEP * kick:
+        ctype[i] = CMD_KICK
+        carg1[i] = power
+        carg2[i] = ang_deg
+        return
+    dx = pos[ball, 0] - qx
+    dy = pos[ball, 1] - qy
+    dq = math.sqrt(dx * dx + dy * dy)
+    r = min(FREEZE_PULL * kick, dq - 0.1)
+    dirn = math.atan2(dy, dx)
+    ut_accelerate_ball_to_velocity(i, qx + r * math.cos(dirn) - pos[ball, 0],
+                                   qy + r * math.sin(dirn) - pos[ball, 1], pos, vel, body, ctype,
+                                   carg1, carg2, n_players, pr)
+
+
+@njit(cache=True)
+def ut_kick_ball_close_to_body(i, ang, ratio, pos, vel, body, ctype, carg1, carg2, n_players, pr):
+    """kickBallCloseToBody: put the ball at ``ang`` (rad, relative to the body), at
+    player_size + ball_size + ratio * kickable_margin from the agent's next position; freeze a
+    moving ball that one kick cannot place. (The pitch-edge clamp never applies in the region.)
+    """
+    ball = n_players
+    rate = kick_rate(pos[i, 0], pos[i, 1], body[i], pos[ball, 0], pos[ball, 1], pr)
+    if rate <= 0.0:
+        return
+    qx, qy, _, _ = ut_dash_state(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], body[i], pr)
+    d = pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE] + pr[L.KICKABLE_MARGIN] * ratio
+    g = body[i] + ang
+    sx = qx + d * math.cos(g) - pos[ball, 0] - vel[ball, 0]
+    sy = qy + d * math.sin(g) - pos[ball, 1] - vel[ball, 1]
+    power = math.sqrt(sx * sx + sy * sy) / rate
+    if power > pr[L.MAX_POWER]:
+        if vel[ball, 0] ** 2 + vel[ball, 1] ** 2 > 0.01:
+            ut_freeze_ball(i, pos, vel, body, ctype, carg1, carg2, n_players, pr)
+            return
+        power = pr[L.MAX_POWER]
+    ut_kick(i, power, math.atan2(sy, sx) - body[i], ctype, carg1, carg2)
+
+
+@njit(cache=True)
+def ut_kick_speed_to_travel(dist, end_speed, pr):
+    """getKickSpeedToTravel: first speed of a ball that covers ``dist`` and then has about
+    ``end_speed``: end * (1/decay)^n, n the rounded length of the geometric series."""
+    d = pr[L.BALL_DECAY]
+    if end_speed < 0.0001:
+        return dist * (1.0 - d)
+    temp = dist * (1.0 / d - 1.0) / end_speed + 1.0
+    n = math.log(temp) / math.log(1.0 / d) if temp > 0.0 else -1.0
+    return end_speed * (1.0 / d) ** np.rint(n)
+
+
+@njit(cache=True)
+def ut_kick_to(i, tx, ty, end_speed, opp_first, opp_count, pos, vel, body, ctype, carg1, carg2,
+               n_players, pr):
+    """kickTo: kick the ball to (tx, ty) to arrive at ``end_speed``.
+
+    Reachable speed: shoot if the power needed is at most 1.05 x max (1.30 x with an opponent
+    within 2 m of the ball), else kick the ball close in front of the body (repositioning kick)
+    to shoot next cycle. Speed above ball_speed_max: shoot anyway if the ball gains more than
+    when_to_kick x ball_accel_max, freeze it if the kick rate is good, else reposition.
+    """
+    ball = n_players
+    rate = kick_rate(pos[i, 0], pos[i, 1], body[i], pos[ball, 0], pos[ball, 1], pr)
+    if rate <= 0.0:
+        return
+    bx = pos[ball, 0]
+    by = pos[ball, 1]
+    bvx = vel[ball, 0]
+    bvy = vel[ball, 1]
+    dirn = math.atan2(ty - by, tx - bx)
+    ux = math.cos(dirn)
+    uy = math.sin(dirn)
+    v0 = ut_kick_speed_to_travel(math.sqrt((tx - bx) ** 2 + (ty - by) ** 2), end_speed, pr)
+    qx, qy, _, _ = ut_dash_state(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], body[i], pr)
+    sizes = pr[L.BALL_SIZE] + pr[L.PLAYER_SIZE]
+    if math.sqrt((qx - bx - v0 * ux) ** 2 + (qy - by - v0 * uy) ** 2) < sizes:
+        # the kicked ball would hit the agent: stop it short of (or carry it past) the body
+        dd = abs((pos[i, 0] - bx) * ux + (pos[i, 1] - by) * uy)
+        v0 = dd - sizes if v0 < dd else dd + sizes
+    vdx = v0 * ux
+    vdy = v0 * uy
+    dopp = 1000.0
+    for j in range(opp_first, opp_first + opp_count):
+        dopp = min(dopp, math.sqrt((pos[j, 0] - bx) ** 2 + (pos[j, 1] - by) ** 2))
+    if v0 > pr[L.BALL_SPEED_MAX]:
+        s = rate * pr[L.MAX_POWER]
+        tmp = -bvx * math.sin(dirn) + bvy * math.cos(dirn)
+        a = dirn - math.asin(clamp(tmp / s, -1.0, 1.0))
+        pred = math.sqrt((bvx + s * math.cos(a)) ** 2 + (bvy + s * math.sin(a)) ** 2)
+        if pred > pr[L.WHEN_TO_KICK] * pr[L.BALL_ACCEL_MAX]:
+            ut_accelerate_ball_to_velocity(i, vdx, vdy, pos, vel, body, ctype, carg1, carg2,
+                                           n_players, pr)
+        elif rate > pr[L.WHEN_TO_KICK] * pr[L.KICK_POWER_RATE]:
+            ut_freeze_ball(i, pos, vel, body, ctype, carg1, carg2, n_players, pr)
+        else:
+            ut_kick_ball_close_to_body(i, 0.0, KICK_CLOSE_RATIO, pos, vel, body, ctype, carg1,
+                                       carg2, n_players, pr)
+        return
+    power = math.sqrt((vdx - bvx) ** 2 + (vdy - bvy) ** 2) / rate
+    if power <= KICK_TO_POWER_SLACK * pr[L.MAX_POWER] or (
+            dopp < KICK_TO_OPP_DIST and power <= KICK_TO_POWER_OPP * pr[L.MAX_POWER]):
+        ut_accelerate_ball_to_velocity(i, vdx, vdy, pos, vel, body, ctype, carg1, carg2,
+                                       n_players, pr)
+    else:
+        ut_kick_ball_close_to_body(i, 0.0, KICK_CLOSE_RATIO, pos, vel, body, ctype, carg1, carg2,
+                                   n_players, pr)
+
+
+@njit(cache=True)
+def ut_hold_ball(i, opp_first, opp_count, ratio, side, pos, vel, body, ctype, carg1, carg2,
+                 n_players, pr):
+    """holdBall(ratio): with the opponent closest to the ball within hold_taker_dist, aim the
+    ball 45 degrees off the line from it through the agent, away from its heading; else
+    straight ahead. If the ball already lies within hold_still_dist of (agent + ratio at that
+    angle) and a turn to the opponent goal keeps it within 0.85 kickable distance, turn; else
+    kickBallCloseToBody(angle, ratio). As in UT, the stay-still spot uses the body-relative
+    angle as a global direction."""
+    ball = n_players
+    best = 1e18
+    jbest = -1
+    for j in range(opp_first, opp_first + opp_count):
+        d = math.sqrt((pos[j, 0] - pos[ball, 0]) ** 2 + (pos[j, 1] - pos[ball, 1]) ** 2)
+        if d < best:
+            best = d
+            jbest = j
+    ang = 0.0
+    if jbest >= 0 and best < pr[L.HOLD_TAKER_DIST]:
+        a = math.atan2(pos[i, 1] - pos[jbest, 1], pos[i, 0] - pos[jbest, 0])
+        sgn = -1.0 if norm_angle(body[jbest] - a) > 0.0 else 1.0  # -sign(); UvA sign(0) = -1
+        ang = norm_angle(a + sgn * pr[L.HOLD_ANGLE_DEG] * DEG - body[i])
+    sx = pos[i, 0] + ratio * math.cos(ang)
+    sy = pos[i, 1] + ratio * math.sin(ang)
+    if math.sqrt((pos[ball, 0] - sx) ** 2 + (pos[ball, 1] - sy) ** 2) < pr[L.HOLD_STILL_DIST]:
+        ut_turn_body_to_point(i, side * PITCH_HALF_LENGTH, 0.0, 1, pos, vel, body, ctype, carg1,
+                              carg2, pr)
+        qx, qy, _, _ = ut_dash_state(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], body[i], pr)
+        nbx = pos[ball, 0] + vel[ball, 0]
+        nby = pos[ball, 1] + vel[ball, 1]
+        if math.sqrt((qx - nbx) ** 2 + (qy - nby) ** 2) < HOLD_STAY_KICKABLE * pr[L.KICKABLE_DIST]:
+            return
+        ctype[i] = CMD_NONE
+    ut_kick_ball_close_to_body(i, ang, ratio, pos, vel, body, ctype, carg1, carg2, n_players, pr)
+
+
+@njit(cache=True)
+def ut_n_in_cone(first, count, width, sx, sy, ex, ey, pos):
+    """getNrInSetInCone: players of first..first+count-1 in the cone from (sx, sy) to (ex, ey):
+    within width x (distance along the line) of it, projecting between the ends, and closer to
+    the start than the end is. A zero-length cone holds nobody."""
+    lx = ex - sx
+    ly = ey - sy
+    ln = math.sqrt(lx * lx + ly * ly)
+    if ln < 1e-12:
+        return 0
+    cnt = 0
+    for k in range(first, first + count):
+        qx = pos[k, 0] - sx
+        qy = pos[k, 1] - sy
+        s = (qx * lx + qy * ly) / ln
+        if (abs(qx * ly - qy * lx) / ln < width * abs(s) and 0.0 <= s <= ln
+                and math.sqrt(qx * qx + qy * qy) < ln):
+            cnt += 1
+    return cnt
+
+
+@njit(cache=True)
+def ut_get_open(i, n, m, bx, by, pos, vel, body, ctype, carg1, carg2, pr):
+    """getOpenForPassFromInRectangle: the least congested grid point with no taker in the UT
+    pass-lane cone from (bx, by); within 1.5 m turn to the ball, else moveToPos(point, 7 deg)."""
+    half = pr[L.HALF_REGION]
+    inner = half - pr[L.GETOPEN_BORDER] * 2.0 * half
+    g = int(pr[L.GETOPEN_GRID])
+    step = 2.0 * inner / (g - 1) if g > 1 else 0.0
+    best = 1e18
+    tx = 0.0
+    ty = 0.0
+    for gx in range(g):
+        x = -inner + gx * step if g > 1 else 0.0
+        for gy in range(g):
+            y = -inner + gy * step if g > 1 else 0.0
+            cong = 0.0
+            for q in range(n + m):
+                if q != i:
+                    dq = math.sqrt((pos[q, 0] - x) ** 2 + (pos[q, 1] - y) ** 2)
+                    cong += 1.0 / max(dq, 1e-9)
+            if cong < best and ut_n_in_cone(n, m, pr[L.GETOPEN_LANE], bx, by, x, y, pos) == 0:
+                best = cong
+                tx = x
+                ty = y
+    ball = n + m
+    if math.sqrt((tx - pos[i, 0]) ** 2 + (ty - pos[i, 1]) ** 2) < GETOPEN_BUFFER:
+        ut_turn_body_to_point(i, pos[ball, 0], pos[ball, 1], 1, pos, vel, body, ctype, carg1,
+                              carg2, pr)
+    else:
+        ut_move_to_pos(i, tx, ty, pr[L.WHEN_TO_TURN_DEG] * DEG, 0.0, pos, vel, body, ctype, carg1,
+                       carg2, pr)
+
+
+@njit(cache=True)
+def ut_most_open_keeper(with_ball, n, m, pos):
+    """markMostOpenOpponent's choice: the first keeper with the fewest takers in the pass-lane
+    cone from keeper ``with_ball`` (whose own zero-length cone holds nobody)."""
+    fewest = MAX_TEAMMATES
+    k = with_ball
+    for o in range(n):
+        c = ut_n_in_cone(n, m, MARK_CONE, pos[with_ball, 0], pos[with_ball, 1], pos[o, 0],
+                         pos[o, 1], pos)
+        if c < fewest:
+            fewest = c
+            k = o
+    return k
+
+
+@njit(cache=True)
+def ut_mark_most_open(j, with_ball, n, m, side, pos, vel, body, ctype, carg1, carg2, pr):
+    """markMostOpenOpponent + mark(MARK_BALL, 4 m): mark the keeper with the fewest takers in
+    the pass-lane cone from ``with_ball`` (ties and a zero-length cone: the lower index, so the
+    ball holder itself when it comes first), at mark_dist toward the ball from 1 m before it."""
+    ball = n + m
+    k = ut_most_open_keeper(with_ball, n, m, pos)
+    ox = pos[k, 0] - side * MARK_SHIFT  # BasicPlayer::getMarkingPosition, in the taker's frame
+    oy = pos[k, 1]
+    a = math.atan2(pos[ball, 1] - oy, pos[ball, 0] - ox)
+    mx = ox + pr[L.MARK_DIST] * math.cos(a)
+    my = oy + pr[L.MARK_DIST] * math.sin(a)
+    mx = clamp(mx, -(PITCH_HALF_LENGTH - 2.0), PITCH_HALF_LENGTH - 2.0)
+    if math.sqrt((mx - pos[j, 0]) ** 2 + (my - pos[j, 1]) ** 2) < MARK_TURN_DIST:
+        a_opp = math.atan2(pos[k, 1] - pos[j, 1], pos[k, 0] - pos[j, 0])
+        a_ball = math.atan2(pos[ball, 1] - pos[j, 1], pos[ball, 0] - pos[j, 0])
+        rel = (a_ball - a_opp) % (2.0 * math.pi)  # isAngInInterval(ball, opp, opp + 180)
+        a_opp += MARK_TURN_ANGLE if 0.0 < rel < math.pi else -MARK_TURN_ANGLE
+        ut_turn_body_to_point(j, pos[j, 0] + math.cos(a_opp), pos[j, 1] + math.sin(a_opp), 1, pos,
+                              vel, body, ctype, carg1, carg2, pr)
+    else:
+        ut_move_to_pos(j, mx, my, MARK_MOVE_TURN, MARK_MOVE_BACK, pos, vel, body, ctype, carg1,
+                       carg2, pr)
