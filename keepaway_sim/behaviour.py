@@ -270,5 +270,10 @@ def _ut_taker(j, pos, vel, body, n, m, pr, ctype, carg1, carg2):
     if closest >= n and closest != j and kickable(pos, closest, ball, pr):
         ut_turn_body_to_point(j, pos[ball, 0] + vel[ball, 0], pos[ball, 1] + vel[ball, 1], 1,
                               pos, vel, body, ctype, carg1, carg2, pr)
+    elif pr[L.TAKER_RUSH_HELD_BALL] > 0.0 and closest < n and kickable(pos, closest, ball, pr):
+        # KeepawayParams.taker_rush_held_ball (not UT, see there)
+        if not go_to_point(j, pos[ball, 0], pos[ball, 1], 0.3, pos, vel, body, ctype, carg1,
+                           carg2, pr, TAKER_TURN_AT_HELD_BALL):
+            face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
     else:
         _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball)

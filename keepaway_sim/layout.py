@@ -57,7 +57,8 @@ UT_TAKERS = 44
 WHEN_TO_TURN_DEG = 45
 WHEN_TO_KICK = 46
 WHEN_TO_INTERCEPT = 47
-N_PARAMS = 48
+TAKER_RUSH_HELD_BALL = 48
+N_PARAMS = 49
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

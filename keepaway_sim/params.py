@@ -142,6 +142,11 @@ class KeepawayParams:
     """Takers as KeepawayPlayer::taker: markers mark the keeper with the fewest takers in the
     pass-lane cone from the fastest keeper (BasicPlayer::markMostOpenOpponent); no run at a
     held ball. False: mark the keeper farthest from any taker; run at a ball a keeper holds."""
+    taker_rush_held_ball: bool = True
+    """Not UT: a taker runs at a ball a keeper controls (moveToPos tolerating 30 degrees) instead
+    of intercepting it. With the UT takers' interception of a held ball and no interceptClose or
+    perception noise, takers here turn every cycle toward the held ball's predicted roll while
+    the hold flips it to the other side: nobody ever takes the ball. Off: as KeepawayPlayer."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85
