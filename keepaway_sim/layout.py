@@ -47,18 +47,24 @@ HOLD_STILL_DIST = 36
 # derived / task
 KICKABLE_DIST = 37
 HALF_REGION = 38
+# fidelity switches (params.py): kick noise 0 = v9 / 1 = v12, movement noise 0 = axis / 1 = polar
+KICK_NOISE = 39
+MOVEMENT_NOISE = 40
+MIN_DASH_POWER = 41
+MAX_DASH_POWER = 42
+SERVER_REFEREE = 43
 # UT Keepaway skill switches and PlayerSettings constants (params.KeepawayParams)
-UT_PASS = 39
-UT_HOLD = 40
-UT_MOVE = 41
-UT_INTERCEPT = 42
-UT_FOLLOW_THROUGH = 43
-UT_TAKERS = 44
-WHEN_TO_TURN_DEG = 45
-WHEN_TO_KICK = 46
-WHEN_TO_INTERCEPT = 47
-TAKER_RUSH_HELD_BALL = 48
-N_PARAMS = 49
+UT_PASS = 44
+UT_HOLD = 45
+UT_MOVE = 46
+UT_INTERCEPT = 47
+UT_FOLLOW_THROUGH = 48
+UT_TAKERS = 49
+WHEN_TO_TURN_DEG = 50
+WHEN_TO_KICK = 51
+WHEN_TO_INTERCEPT = 52
+TAKER_RUSH_HELD_BALL = 53
+N_PARAMS = 54
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode
@@ -90,9 +96,15 @@ END_REASONS = (None, "ball_out", "taken")
 
 # ---- uniforms in [0, 1) drawn per cycle / per reset (see noise.py) ----
 def cycle_noise_size(n_keepers: int, n_takers: int) -> int:
-    """Per cycle: ball 2, each player 2 (movement) + 1 (turn), one per keeper for kernel random."""
+    """Per cycle: ball 2, each player 2 (movement) + 1 (turn), one per keeper for kernel random,
+    then 2 per player for kick noise (kick_noise_offset), drawn whether or not anyone kicks."""
     players = n_keepers + n_takers
-    return 2 + 3 * players + n_keepers
+    return 2 + 3 * players + n_keepers + 2 * players
+
+
+def kick_noise_offset(n_keepers: int, n_takers: int) -> int:
+    """Start of the 2-per-player kick-noise uniforms within a cycle's block."""
+    return 2 + 3 * (n_keepers + n_takers) + n_keepers
 
 
 def reset_noise_size(n_keepers: int, n_takers: int) -> int:
