@@ -66,13 +66,19 @@ def test_reward_counts_cycles_between_a_keepers_decisions_and_to_the_end():
     assert checked > 20
 
 
-def test_a_pass_is_followed_through_without_new_decisions():
-    game = KeepawayGame(TaskConfig(), seed=0, noise=False)
+@pytest.mark.parametrize("ut", [True, False])
+def test_a_pass_is_followed_through_without_new_decisions(ut):
+    from keepaway_sim.params import KeepawayParams, simple_skills
+
+    behaviour = KeepawayParams() if ut else simple_skills()
+    game = KeepawayGame(TaskConfig(), seed=0, noise=False, behaviour=behaviour)
     pos = np.array([[0.0, 0.0], [-7.0, 0.0], [0.0, 5.0], [9.0, -9.0], [8.5, -9.0],
                     [0.5, 0.0]])
     game.set_world(pos)
     game.step({0: 1})
-    assert game.snapshot()["passer"] == 0
+    # UT (KeepawayPlayer): the pass is repeated only while the passer still has the ball; here
+    # one kick sends it away. Simplified: followed through until another player can kick.
+    assert game.snapshot()["passer"] == (-1 if ut else 0)
     for _ in range(30):
         assert 0 not in game.deciding_keepers()
         if game.deciding_keepers():
