@@ -31,5 +31,11 @@ if [[ ${KEEPAWAY_NO_ROS2_TOOLS:-0} != 1 ]]; then
     echo "test: no ROS 2 tools bundle (../shared/vendor): conformance tests will be skipped"
   fi
 fi
+# The multi-host tests (tests/multihost) make test hosts from network namespaces: root and
+# iproute2 (`ip`, `tc`, `bridge`). As root on Debian, install iproute2 when it is missing.
+if [[ $(id -u) == 0 ]] && ! command -v ip >/dev/null && command -v apt-get >/dev/null; then
+  echo "test: installing iproute2 for the multi-host tests"
+  apt-get update -qq && apt-get install -y -qq iproute2 >/dev/null
+fi
 cd "$ROOT"
 exec "$VENV/bin/python" -m pytest "$@"

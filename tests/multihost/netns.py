@@ -30,7 +30,7 @@ def available() -> str | None:
     """None when namespaces can be made here, else the reason they cannot."""
     if os.geteuid() != 0:
         return "network namespaces need root"
-    for tool in ("ip", "tc"):
+    for tool in ("ip", "tc", "bridge"):
         if shutil.which(tool) is None:
             return f"'{tool}' not found (Debian: apt-get install iproute2)"
     probe = f"{PREFIX}probe{os.getpid()}"
