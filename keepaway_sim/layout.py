@@ -53,13 +53,24 @@ MOVEMENT_NOISE = 40
 MIN_DASH_POWER = 41
 MAX_DASH_POWER = 42
 SERVER_REFEREE = 43
-N_PARAMS = 44
+# UT Keepaway skill switches and PlayerSettings constants (params.KeepawayParams)
+UT_PASS = 44
+UT_HOLD = 45
+UT_MOVE = 46
+UT_INTERCEPT = 47
+UT_FOLLOW_THROUGH = 48
+UT_TAKERS = 49
+WHEN_TO_TURN_DEG = 50
+WHEN_TO_KICK = 51
+WHEN_TO_INTERCEPT = 52
+TAKER_RUSH_HELD_BALL = 53
+N_PARAMS = 54
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode
 TAKE_COUNT = 1     # consecutive cycles a taker has had the ball kickable
 PASSER = 2         # keeper following a pass through, -1 if none
-PASS_TARGET = 3    # its target keeper, -1 if none
+PASS_TARGET = 3    # its target keeper (UT follow-through: the pass action k), -1 if none
 DONE = 4           # 1 once the episode ended
 END_REASON = 5     # END_NONE / END_BALL_OUT / END_TAKEN
 EPISODE = 6        # episode index (0 = first)
