@@ -15,25 +15,26 @@ import numpy as np
 from numba import njit, prange
 
 from keepaway_sim import layout as L
-from keepaway_sim.cycle import make_scratch, step_world
+from keepaway_sim.cycle import make_scratch, reset_game, step_world
 from keepaway_sim.noise import BLOCK_CYCLES, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params
 from keepaway_sim.policies import KERNEL_IDS, check_policy_name, kernel_action
-from keepaway_sim.referee import reset_world
 from keepaway_sim.state_vars import state_vectors_batch
 from keepaway_sim.task import TaskConfig
 
 
 @njit(cache=True)
-def _reset_batch(pos, vel, body, ist, noise, ptr, n, m, pr, kr):
+def _reset_batch(pos, vel, body, ist, noise, ptr, n, m, pr, kr, wpos, wvel, wbody, wconf,
+                 wphase):
     for b in range(pos.shape[0]):
-        reset_world(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr)
+        reset_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr, wpos[b],
+                   wvel[b], wbody[b], wconf[b], wphase[b])
         ptr[b] += kr
 
 
 @njit(cache=True)
 def play_game(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, n_cycles, kc, kr, out_len,
-              out_reason, n_out):
+              out_reason, n_out, wpos, wvel, wbody, wconf, wphase):
     """Play up to n_cycles cycles of one game under a kernel policy, resetting when it ends.
 
     Ended episodes go to out_len/out_reason[n_out...] while room is left. Stops early when the
@@ -49,40 +50,43 @@ def play_game(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, n_cycles, kc
             return c, n_out, ptr
         for i in range(n):
             if ist[dec + i] == 1:
-                actions[i] = kernel_action(policy_id, pos, i, n, m, noise[ptr + slot + i])
+                actions[i] = kernel_action(policy_id, wpos[i], i, n, m, noise[ptr + slot + i])
             else:
                 actions[i] = -1
-        step_world(pos, vel, body, ist, actions, noise, ptr, n, m, pr, acc, ctype, c1, c2)
+        step_world(pos, vel, body, ist, actions, noise, ptr, n, m, pr, acc, ctype, c1, c2, wpos,
+                   wvel, wbody, wconf, wphase)
         ptr += kc
         if ist[L.DONE] == 1:
             if n_out < out_len.shape[0]:
                 out_len[n_out] = ist[L.CYCLE]
                 out_reason[n_out] = ist[L.END_REASON]
             n_out += 1
-            reset_world(pos, vel, body, ist, noise, ptr, n, m, pr)
+            reset_game(pos, vel, body, ist, noise, ptr, n, m, pr, wpos, wvel, wbody, wconf,
+                       wphase)
             ptr += kr
     return n_cycles, n_out, ptr
 
 
 @njit(cache=True)
 def run_policy_serial(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, left, kc, kr,
-                      out_len, out_reason, n_out):
+                      out_len, out_reason, n_out, wpos, wvel, wbody, wconf, wphase):
     """play_game for every game in turn; left[b] (cycles still to play) is decremented."""
     for b in range(pos.shape[0]):
         played, n_out[b], ptr[b] = play_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b],
                                              n, m, pr, policy_id, left[b], kc, kr, out_len[b],
-                                             out_reason[b], n_out[b])
+                                             out_reason[b], n_out[b], wpos[b], wvel[b],
+                                             wbody[b], wconf[b], wphase[b])
         left[b] -= played
 
 
 @njit(cache=True, parallel=True)
 def run_policy_parallel(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, left, kc, kr,
-                        out_len, out_reason, n_out):
+                        out_len, out_reason, n_out, wpos, wvel, wbody, wconf, wphase):
     """run_policy_serial with the games spread over numba's threads (results are identical)."""
     for b in prange(pos.shape[0]):
         played, nb, pb = play_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr,
                                    policy_id, left[b], kc, kr, out_len[b], out_reason[b],
-                                   n_out[b])
+                                   n_out[b], wpos[b], wvel[b], wbody[b], wconf[b], wphase[b])
         n_out[b] = nb
         ptr[b] = pb
         left[b] -= played
@@ -90,12 +94,12 @@ def run_policy_parallel(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, le
 
 @njit(cache=True)
 def step_batch(pos, vel, body, ist, noise, ptr, actions, n, m, pr, kc, kr, done, reason, length,
-               final_reward):
+               final_reward, wpos, wvel, wbody, wconf, wphase):
     """One cycle of every game with the given actions (B, n); ended games are reset."""
     acc, ctype, c1, c2 = make_scratch(n, m)
     for b in range(pos.shape[0]):
         step_world(pos[b], vel[b], body[b], ist[b], actions[b], noise[b], ptr[b], n, m, pr, acc,
-                   ctype, c1, c2)
+                   ctype, c1, c2, wpos[b], wvel[b], wbody[b], wconf[b], wphase[b])
         ptr[b] += kc
         done[b] = ist[b, L.DONE]
         reason[b] = ist[b, L.END_REASON]
@@ -104,7 +108,8 @@ def step_batch(pos, vel, body, ist, noise, ptr, actions, n, m, pr, kc, kr, done,
             last = ist[b, L.LAST_DEC + i]
             final_reward[b, i] = ist[b, L.CYCLE] - last if last >= 0 else 0
         if done[b] == 1:
-            reset_world(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr)
+            reset_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr, wpos[b],
+                       wvel[b], wbody[b], wconf[b], wphase[b])
             ptr[b] += kr
 
 
@@ -168,8 +173,9 @@ class BatchedGames:
         self.parallel = bool(parallel)
         self._n, self._m = n, m
         self._pr = pack_params(self.task, params, behaviour, noise)
-        self._kc = L.cycle_noise_size(n, m)
-        self._kr = L.reset_noise_size(n, m)
+        self._behaviour = behaviour if behaviour is not None else KeepawayParams()
+        self._kc, self._kr = L.game_noise_sizes(
+            n, m, L.PERCEPTION_MODES[self._behaviour.perception])
         self._rngs = [make_rng(game_seed(seed, b)) for b in range(self.n_games)]
         cap = max(block_cycles, 4) * self._kc + 2 * self._kr
         self._noise = np.stack([r.random(cap) for r in self._rngs])
@@ -180,8 +186,13 @@ class BatchedGames:
         self._body = np.zeros((self.n_games, p))
         self._ist = np.zeros((self.n_games, L.ist_size(n)), dtype=np.int64)
         self._ist[:, L.EPISODE] = -1
+        self._wpos = np.zeros((self.n_games, p, p + 1, 2))
+        self._wvel = np.zeros((self.n_games, p, p + 1, 2))
+        self._wbody = np.zeros((self.n_games, p, p))
+        self._wconf = np.zeros((self.n_games, p, p + 1))
+        self._wphase = np.zeros((self.n_games, p), dtype=np.int64)
         _reset_batch(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, n, m,
-                     self._pr, self._kr)
+                     self._pr, self._kr, *self._wm)
 
     def _refill(self) -> None:
         """Shift each low buffer's unread numbers to the front and top it up from its generator."""
@@ -192,6 +203,10 @@ class BatchedGames:
             self._noise[b, rest:] = self._rngs[b].random(cap - rest)
             self._ptr[b] = 0
 
+    @property
+    def _wm(self):
+        return self._wpos, self._wvel, self._wbody, self._wconf, self._wphase
+
     # ---- observations ----
     def deciding(self) -> np.ndarray:
         """(B, n) bool: keepers that must choose a macro action this cycle."""
@@ -199,9 +214,9 @@ class BatchedGames:
         return self._ist[:, d:d + self._n].astype(bool)
 
     def states(self) -> np.ndarray:
-        """(B, n, n_state_vars): every keeper's state vector in every game."""
+        """(B, n, n_state_vars): every keeper's state vector (from its world model), every game."""
         out = np.empty((self.n_games, self._n, self.task.n_state_vars))
-        state_vectors_batch(self._pos, self._n, self._m, out)
+        state_vectors_batch(self._wpos, self._n, self._m, out)
         return out
 
     def rewards_since_decision(self) -> np.ndarray:
@@ -246,7 +261,8 @@ class BatchedGames:
         length = np.zeros(b, dtype=np.int64)
         final = np.zeros((b, n), dtype=np.int64)
         step_batch(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, acts,
-                   n, self._m, self._pr, self._kc, self._kr, done, reason, length, final)
+                   n, self._m, self._pr, self._kc, self._kr, done, reason, length, final,
+                   *self._wm)
         return BatchStep(done.astype(bool), reason, length, final, defaulted)
 
     def run(self, policy: str, n_cycles: int, max_records: int | None = None) -> EpisodeRecords:
@@ -270,7 +286,7 @@ class BatchedGames:
             self._refill()
             kernel(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, self._n,
                    self._m, self._pr, policy_id, left, self._kc, self._kr, out_len, out_reason,
-                   n_out)
+                   n_out, *self._wm)
         kept = np.minimum(n_out, cap)
         mask = np.arange(cap)[None, :] < kept[:, None]
         games = np.broadcast_to(np.arange(b)[:, None], (b, cap))
@@ -279,7 +295,8 @@ class BatchedGames:
 
 def run_episodes(task: TaskConfig, policy: str, n_episodes: int, seed: int = 0,
                  noise: bool = True, n_games: int = 16, params: ServerParams | None = None,
-                 parallel: bool = True) -> EpisodeRecords:
+                 parallel: bool = True, behaviour: KeepawayParams | None = None
+                 ) -> EpisodeRecords:
     """n_episodes complete episodes of a benchmark policy: the first ceil(N/B) of each game.
 
     Ordered by (episode index within its game, game) and cut to n_episodes, so the sample does
@@ -288,7 +305,8 @@ def run_episodes(task: TaskConfig, policy: str, n_episodes: int, seed: int = 0,
     if not isinstance(n_episodes, (int, np.integer)) or n_episodes < 1:
         raise ValueError(f"n_episodes must be an integer >= 1, got {n_episodes!r}")
     n_games = max(1, min(int(n_games), int(n_episodes)))
-    games = BatchedGames(task, n_games, params=params, seed=seed, noise=noise, parallel=parallel)
+    games = BatchedGames(task, n_games, params=params, seed=seed, noise=noise, parallel=parallel,
+                         behaviour=behaviour)
     per = -(-int(n_episodes) // n_games)
     lens: list[list[int]] = [[] for _ in range(n_games)]
     reasons: list[list[int]] = [[] for _ in range(n_games)]

@@ -6,7 +6,8 @@ follows its pass through; otherwise the keeper that reaches the ball soonest int
 others GetOpen for a pass from where it will get the ball. Takers: the taker closest to the ball
 holds it when it can kick it; with more than two takers, all but the two closest to the ball
 mark the most open keeper; a taker leaves a ball another taker controls alone, runs at a ball a
-keeper controls, and otherwise intercepts.
+keeper controls, and otherwise intercepts. Every player acts on its own world model
+(perception.py): row a of wpos/wvel/wbody/wconf, passed to the skills as their pos/vel/body.
 """
 
 from __future__ import annotations
@@ -26,8 +27,9 @@ TAKER_TURN_AT_HELD_BALL = 30.0 * DEG
 
 
 @njit(cache=True)
-def keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2):
-    """Commands of all keepers; records each decision's cycle. actions[i] < 0 means HoldBall."""
+def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, carg1, carg2):
+    """Commands of all keepers, each from its own world model (row i of wpos, wvel, wbody,
+    wconf); records each decision's cycle. actions[i] < 0 means HoldBall."""
     ball = n + m
     dec = L.LAST_DEC + n
     mates = np.empty(n, dtype=np.int64)
@@ -35,6 +37,7 @@ def keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
     for i in range(n):
         if ist[dec + i] == 1:
             any_decider = True
+            pos, vel, body = wpos[i], wvel[i], wbody[i]
             a = actions[i]
             if a <= 0 or a >= n:
                 hold_ball(i, n, m, pr[L.HOLD_KICK_RATIO], pos, vel, body, ctype, carg1, carg2,
@@ -47,26 +50,29 @@ def keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
                 pass_ball(i, target, pos, vel, body, ctype, carg1, carg2, ball, pr)
             ist[L.LAST_DEC + i] = ist[L.CYCLE]
     p = ist[L.PASSER]
-    if p >= 0 and ctype[p] == CMD_NONE and kickable(pos, p, ball, pr):
-        pass_ball(p, ist[L.PASS_TARGET], pos, vel, body, ctype, carg1, carg2, ball, pr)
+    if p >= 0 and ctype[p] == CMD_NONE and kickable(wpos[p], p, ball, pr):
+        pass_ball(p, ist[L.PASS_TARGET], wpos[p], wvel[p], wbody[p], ctype, carg1, carg2, ball,
+                  pr)
         any_decider = True
-    chaser = -1
-    fx = pos[ball, 0]  # where the next pass will come from
-    fy = pos[ball, 1]
-    if not any_decider:
-        best = 1e18
-        for i in range(n):
-            if i == p:
-                continue
-            t, x, y = intercept(i, pos, vel, body, ball, pr)
-            if t < best:
-                best = t
-                chaser = i
-                fx = x
-                fy = y
     for i in range(n):
         if ctype[i] != CMD_NONE or ist[dec + i] == 1:
             continue
+        pos, vel, body = wpos[i], wvel[i], wbody[i]
+        chaser = -1
+        fx = pos[ball, 0]  # where the next pass will come from
+        fy = pos[ball, 1]
+        if not any_decider:
+            # UT: intercept if this keeper is the teammate that reaches the ball soonest
+            best = 1e18
+            for k in range(n):
+                if k == p:
+                    continue
+                t, x, y = intercept(k, pos, vel, body, ball, pr)
+                if t < best:
+                    best = t
+                    chaser = k
+                    fx = x
+                    fy = y
         if i == chaser:
             if not go_to_point(i, fx, fy, 0.3, pos, vel, body, ctype, carg1, carg2, pr):
                 face_point(i, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
@@ -92,33 +98,34 @@ def most_open_keeper(pos, n, m, exclude):
 
 
 @njit(cache=True)
-def taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
-    """Commands of all takers (module docstring)."""
+def taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2):
+    """Commands of all takers (module docstring), each from its own world model."""
     ball = n + m
     order = np.empty(m, dtype=np.int64)
-    sort_by_distance(pos, ball, n, m, -1, order)
     n_int = int(pr[L.N_INTERCEPTORS])
-    # the keeper nearest the ball stands in for the UT "fastest keeper" (the one with the ball)
-    near = 0
-    best = 1e18
-    for i in range(n):
-        d = (pos[i, 0] - pos[ball, 0]) ** 2 + (pos[i, 1] - pos[ball, 1]) ** 2
-        if d < best:
-            best = d
-            near = i
-    marked = -2
-    keeper_has = kickable(pos, near, ball, pr)
-    first = order[0]
-    first_alone = kickable(pos, first, ball, pr) and best > (
-        (pos[first, 0] - pos[ball, 0]) ** 2 + (pos[first, 1] - pos[ball, 1]) ** 2)
-    for rank in range(m):
-        j = order[rank]
+    for j in range(n, n + m):
+        pos, vel, body = wpos[j], wvel[j], wbody[j]
+        sort_by_distance(pos, ball, n, m, -1, order)
+        rank = 0
+        while order[rank] != j:
+            rank += 1
+        # the keeper nearest the ball stands in for the UT "fastest keeper" (the one with it)
+        near = 0
+        best = 1e18
+        for i in range(n):
+            d = (pos[i, 0] - pos[ball, 0]) ** 2 + (pos[i, 1] - pos[ball, 1]) ** 2
+            if d < best:
+                best = d
+                near = i
+        keeper_has = kickable(pos, near, ball, pr)
+        first = order[0]
+        first_alone = kickable(pos, first, ball, pr) and best > (
+            (pos[first, 0] - pos[ball, 0]) ** 2 + (pos[first, 1] - pos[ball, 1]) ** 2)
         if rank == 0 and kickable(pos, j, ball, pr):
             hold_ball(j, 0, n, pr[L.TAKER_HOLD_KICK_RATIO], pos, vel, body, ctype, carg1, carg2,
                       ball, pr)
         elif rank >= n_int and n > 1:
-            if marked == -2:
-                marked = most_open_keeper(pos, n, m, near)
+            marked = most_open_keeper(pos, n, m, near)
             dx = pos[ball, 0] - pos[marked, 0]
             dy = pos[ball, 1] - pos[marked, 1]
             d = max(math.sqrt(dx * dx + dy * dy), 1e-9)

@@ -1,7 +1,10 @@
-"""One 100 ms cycle of a whole game as a single kernel: behaviour -> commands -> motion -> referee.
+"""One 100 ms cycle of a whole game as a single kernel: behaviour -> motion -> referee -> senses.
 
 ``step_world`` is the only function that advances a world; KeepawayGame calls it once per cycle
-and the batched runners call it in a loop over games, so both share every rule.
+and the batched runners call it in a loop over games, so both share every rule. Behaviour reads
+each player's world model (wpos, wvel, wbody, wconf; perception.py), physics and referee the
+truth; the cycle ends with the players' senses, so the world models (and the state vectors a
+learner reads from them) are those of the next cycle's decisions.
 """
 
 from __future__ import annotations
@@ -11,8 +14,9 @@ from numba import njit
 
 from keepaway_sim import layout as L
 from keepaway_sim.behaviour import keeper_commands, taker_commands
+from keepaway_sim.perception import perceive, perceive_late, perceive_reset
 from keepaway_sim.physics import apply_commands, move_all, resolve_collisions
-from keepaway_sim.referee import referee_check, update_control
+from keepaway_sim.referee import referee_check, reset_world, update_control
 
 
 @njit(cache=True)
@@ -23,8 +27,19 @@ def make_scratch(n, m):
 
 
 @njit(cache=True)
-def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2):
-    """Advance one cycle with noise[off : off + cycle_noise_size]; no-op once the episode ended."""
+def reset_game(pos, vel, body, ist, noise, off, n, m, pr, wpos, wvel, wbody, wconf, wphase):
+    """Place a new episode and update the world models (noise[off : off + the reset size of
+    layout.game_noise_sizes])."""
+    reset_world(pos, vel, body, ist, noise, off, n, m, pr)
+    perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
+                   off + int(pr[L.RESET_SEE_NOISE_OFF]))
+
+
+@njit(cache=True)
+def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2,
+               wpos, wvel, wbody, wconf, wphase):
+    """Advance one cycle with noise[off : off + the cycle size of layout.game_noise_sizes];
+    no-op once the episode ended."""
     if ist[L.DONE] == 1:
         return
     p = n + m
@@ -32,8 +47,11 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
         ctype[i] = 0
         carg1[i] = 0.0
         carg2[i] = 0.0
-    keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2)
-    taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
+    keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, carg1, carg2)
+    taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2)
+    see_off = off + int(pr[L.SEE_NOISE_OFF])
+    perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
+                  see_off)
     apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr)
     move_all(pos, vel, acc, noise, off, p, pr)
     if pr[L.COLLISIONS] > 0.0:
@@ -42,3 +60,5 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     ist[L.TOTAL_CYCLES] += 1
     referee_check(pos, ist, n, m, pr)
     update_control(pos, ist, n, m, pr)
+    perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise, see_off,
+             ctype, carg1, carg2)

@@ -1,7 +1,8 @@
 """PettingZoo ParallelEnv over the keepers (``keepaway_3v2_v0``, ``keepaway_4v3_v0``, ...).
 
 One env step runs game cycles until some keeper must decide or the episode ends. Agents are
-``keeper_0..keeper_{n-1}``; every live agent gets its state vector (itself as K1) each step, but
+``keeper_0..keeper_{n-1}``; every live agent gets its state vector (itself as K1, from its own
+world model) each step, but
 only the due keepers' actions matter (info["deciding"]). Reward of a keeper = cycles since its
 previous decision, paid when it next decides or at the episode end, so with gamma = 1 an agent's
 rewards sum to the cycles from its first decision to the end (the SMDP reward of the paper).
@@ -17,7 +18,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from keepaway_sim.game import KeepawayGame
-from keepaway_sim.params import ServerParams
+from keepaway_sim.params import KeepawayParams, ServerParams
 from keepaway_sim.task import TaskConfig
 
 
@@ -34,7 +35,7 @@ class KeepawayParallelEnv(ParallelEnv):
 
     def __init__(self, task: TaskConfig | None = None, seed: int = 0, noise: bool = True,
                  params: ServerParams | None = None, max_cycles: int | None = None,
-                 render_mode: str | None = None):
+                 render_mode: str | None = None, behaviour: KeepawayParams | None = None):
         self.task = task if task is not None else TaskConfig()
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
@@ -46,6 +47,7 @@ class KeepawayParallelEnv(ParallelEnv):
         self._seed = seed
         self._noise = noise
         self._params = params
+        self._behaviour = behaviour
         self.possible_agents = [agent_id(k) for k in range(self.task.n_keepers)]
         self.agents: list[str] = []
         self.game: KeepawayGame | None = None
@@ -82,7 +84,7 @@ class KeepawayParallelEnv(ParallelEnv):
         if seed is not None or self.game is None:
             self.game = KeepawayGame(self.task, self._params,
                                      seed=self._seed if seed is None else seed,
-                                     noise=self._noise)
+                                     noise=self._noise, behaviour=self._behaviour)
         else:
             self.game.reset()
         while True:
@@ -128,6 +130,8 @@ class KeepawayParallelEnv(ParallelEnv):
 
 def parallel_env(task: TaskConfig | None = None, seed: int = 0, noise: bool = True,
                  params: ServerParams | None = None, max_cycles: int | None = None,
-                 render_mode: str | None = None) -> KeepawayParallelEnv:
-    """PettingZoo parallel env for a task (default 3v2 on 20 x 20)."""
-    return KeepawayParallelEnv(task, seed, noise, params, max_cycles, render_mode)
+                 render_mode: str | None = None,
+                 behaviour: KeepawayParams | None = None) -> KeepawayParallelEnv:
+    """PettingZoo parallel env for a task (default 3v2 on 20 x 20); behaviour.perception
+    chooses what the keepers' observations are built from (default: their world models)."""
+    return KeepawayParallelEnv(task, seed, noise, params, max_cycles, render_mode, behaviour)

@@ -1,7 +1,8 @@
 """KeepawayGame: one game driven cycle by cycle (the per-cycle API the trainer and ROS node use).
 
 A thin shell over the kernels: the world lives in flat numpy arrays, ``step`` makes one call to
-cycle.step_world with this cycle's uniforms from the game's seeded NoiseStream.
+cycle.step_world with this cycle's uniforms from the game's seeded NoiseStream. Each player's
+world model (perception.py) lives beside the truth; ``state(k)`` is built from keeper k's.
 """
 
 from __future__ import annotations
@@ -12,10 +13,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepaway_sim import layout as L
-from keepaway_sim.cycle import make_scratch, step_world
+from keepaway_sim.cycle import make_scratch, reset_game, step_world
 from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params
-from keepaway_sim.referee import reset_world, update_control
+from keepaway_sim.perception import make_world_model, set_world_models
+from keepaway_sim.referee import update_control
 from keepaway_sim.state_vars import state_vector
 from keepaway_sim.task import TaskConfig
 
@@ -58,11 +60,12 @@ class KeepawayGame:
         n, m = self.task.n_keepers, self.task.n_takers
         self._n, self._m = n, m
         self._pr = pack_params(self.task, self.params, self.behaviour, self.noise)
-        self._k_cycle = L.cycle_noise_size(n, m)
-        self._k_reset = L.reset_noise_size(n, m)
+        self._k_cycle, self._k_reset = L.game_noise_sizes(
+            n, m, L.PERCEPTION_MODES[self.behaviour.perception])
         self._stream = NoiseStream(make_rng(seed), BLOCK_CYCLES * self._k_cycle)
         self._pos, self._vel, self._body, self._ist = new_world(self.task)
         self._scratch = make_scratch(n, m)
+        self._wm = make_world_model(n, m)
         self._actions = np.full(n, -1, dtype=np.int64)
         self._dec = L.decide_offset(n)
         self._deciding: list[int] = []
@@ -72,8 +75,8 @@ class KeepawayGame:
     def reset(self) -> None:
         """Start the next episode (placement from this game's seeded stream)."""
         buf, off = self._stream.take(self._k_reset)
-        reset_world(self._pos, self._vel, self._body, self._ist, buf, off, self._n, self._m,
-                    self._pr)
+        reset_game(self._pos, self._vel, self._body, self._ist, buf, off, self._n, self._m,
+                   self._pr, *self._wm)
         self._refresh_deciding()
 
     def _refresh_deciding(self) -> None:
@@ -112,16 +115,32 @@ class KeepawayGame:
         buf, off = self._stream.take(self._k_cycle)
         acc, ctype, c1, c2 = self._scratch
         step_world(self._pos, self._vel, self._body, ist, acts, buf, off, self._n, self._m,
-                   self._pr, acc, ctype, c1, c2)
+                   self._pr, acc, ctype, c1, c2, *self._wm)
         self._refresh_deciding()
         done = bool(ist[L.DONE])
         return StepResult(int(ist[L.CYCLE]), done, L.END_REASONS[ist[L.END_REASON]], defaulted)
 
     # ---- observations ----
     def state(self, keeper: int) -> np.ndarray:
-        """State vector (float64, task.n_state_vars) with ``keeper`` as K1, reference order."""
+        """State vector (float64, task.n_state_vars) with ``keeper`` as K1, reference order,
+        from keeper's own world model (the truth when behaviour.perception is "full")."""
+        self._check_keeper(keeper)
+        return state_vector(self._wm[0][int(keeper)], int(keeper), self._n, self._m)
+
+    def true_state(self, keeper: int) -> np.ndarray:
+        """State vector with ``keeper`` as K1 from the true positions (what a referee sees)."""
         self._check_keeper(keeper)
         return state_vector(self._pos, int(keeper), self._n, self._m)
+
+    def world_model(self, player: int) -> dict:
+        """Copies of player's beliefs (ids: keepers 0..n-1, takers n..n+m-1): positions and
+        velocities of every object (P+1, 2; ball last), body angles (P,), confidences (P+1,)."""
+        p = self.task.n_players
+        if not (0 <= player < p):
+            raise ValueError(f"player id must be in 0..{p - 1}, got {player!r}")
+        wpos, wvel, wbody, wconf, _ = self._wm
+        return {"pos": wpos[player].copy(), "vel": wvel[player].copy(),
+                "body": wbody[player].copy(), "conf": wconf[player].copy()}
 
     def reward_since_decision(self, keeper: int) -> int:
         """Cycles since ``keeper``'s previous decision in this episode (0 if it has not decided).
@@ -208,4 +227,6 @@ class KeepawayGame:
         ist[L.DONE] = 0
         ist[L.END_REASON] = L.END_NONE
         update_control(self._pos, ist, self._n, self._m, self._pr)
+        set_world_models(self._pos, self._vel, self._body, ist, self._n, self._m, self._pr,
+                         *self._wm[:4])
         self._refresh_deciding()

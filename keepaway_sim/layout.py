@@ -2,6 +2,9 @@
 
 A game's world is four arrays: ``pos`` and ``vel`` (P+1, 2) with keepers 0..n-1, takers
 n..n+m-1 and the ball last; ``body`` (P,) body angles in radians; ``ist`` (int64) below.
+Each player's world model (perception.py) is five more: ``wpos``/``wvel`` (P, P+1, 2),
+``wbody`` (P, P), ``wconf`` (P, P+1) and ``wphase`` (P,) int64; row a is player a's belief,
+laid out like the world, so ``wpos[a]`` can be passed wherever a skill takes ``pos``.
 Module-level ints are compile-time constants inside ``@njit`` code.
 """
 
@@ -47,7 +50,11 @@ HOLD_STILL_DIST = 36
 # derived / task
 KICKABLE_DIST = 37
 HALF_REGION = 38
-N_PARAMS = 39
+# perception (perception.py): PERCEPTION_FULL / PERCEPTION_SERVER / PERCEPTION_EXACT
+PERCEPTION = 39
+SEE_NOISE_OFF = 40        # = cycle_noise_size: where a cycle's see uniforms start
+RESET_SEE_NOISE_OFF = 41  # = reset_noise_size: where a reset's see uniforms start
+N_PARAMS = 42
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode
@@ -71,6 +78,12 @@ def ist_size(n_keepers: int) -> int:
     return LAST_DEC + 2 * n_keepers
 
 
+PERCEPTION_FULL = 0    # every player's world model is the true state, every cycle
+PERCEPTION_SERVER = 1  # see/sense_body as the soccer server sends them, quantised
+PERCEPTION_EXACT = 2   # the server's timing and prediction, values not quantised
+PERCEPTION_MODES = {"full": PERCEPTION_FULL, "server": PERCEPTION_SERVER,
+                    "exact": PERCEPTION_EXACT}
+
 END_NONE = 0
 END_BALL_OUT = 1
 END_TAKEN = 2
@@ -87,3 +100,28 @@ def cycle_noise_size(n_keepers: int, n_takers: int) -> int:
 def reset_noise_size(n_keepers: int, n_takers: int) -> int:
     """Per reset: the corner rotation, then 2 per player."""
     return 1 + 2 * (n_keepers + n_takers)
+
+
+def see_noise_size(n_keepers: int, n_takers: int, perception: int) -> int:
+    """Per cycle, after cycle_noise_size: the server's far-object decisions of the sees, per
+    observer 1 for the ball and 2 (team, number) per other player; none in full-state mode."""
+    if perception == PERCEPTION_FULL:
+        return 0
+    p = n_keepers + n_takers
+    return p * (2 * p - 1)
+
+
+def reset_see_noise_size(n_keepers: int, n_takers: int, perception: int) -> int:
+    """Per reset, after reset_noise_size: the first state's see decisions, then one see phase
+    per player (used in the game's first episode only: players connect once)."""
+    if perception == PERCEPTION_FULL:
+        return 0
+    return see_noise_size(n_keepers, n_takers, perception) + n_keepers + n_takers
+
+
+def game_noise_sizes(n_keepers: int, n_takers: int, perception: int) -> tuple[int, int]:
+    """(uniforms per cycle, uniforms per reset) of a game with this perception mode."""
+    return (cycle_noise_size(n_keepers, n_takers)
+            + see_noise_size(n_keepers, n_takers, perception),
+            reset_noise_size(n_keepers, n_takers)
+            + reset_see_noise_size(n_keepers, n_takers, perception))

@@ -118,9 +118,19 @@ class KeepawayParams:
     """Keepers beyond the third start uniformly within +-this of the centre, per axis (m)."""
     reset_ball_inset: float = 4.0
     """The ball starts this far in from the first keeper corner, per axis (m)."""
+    perception: str = "server"
+    """What the players act on (perception.py): "server" = world models built from the
+    server's quantised see (2 of 3 cycles) and sense_body messages, as the UT players do;
+    "exact" = the same timing and prediction without quantisation; "full" = the true state
+    every cycle (noise-free full-state mode)."""
 
     def __post_init__(self) -> None:
+        if self.perception not in L.PERCEPTION_MODES:
+            raise ValueError(f"KeepawayParams.perception must be one of "
+                             f"{', '.join(L.PERCEPTION_MODES)}, got {self.perception!r}")
         for f in fields(self):
+            if f.name == "perception":
+                continue
             value = getattr(self, f.name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"KeepawayParams.{f.name} must be a finite number >= 0, got "
@@ -146,6 +156,7 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
     for name in s:
         pr[getattr(L, name.upper())] = float(s[name])
     k = asdict(keepaway)
+    k["perception"] = L.PERCEPTION_MODES[k["perception"]]
     for name in k:
         pr[getattr(L, name.upper())] = float(k[name])
     if not noise:
@@ -154,4 +165,6 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
         pr[L.KICK_RAND] = 0.0
     pr[L.KICKABLE_DIST] = server.kickable_distance
     pr[L.HALF_REGION] = task.region_size_m / 2.0
+    pr[L.SEE_NOISE_OFF] = L.cycle_noise_size(task.n_keepers, task.n_takers)
+    pr[L.RESET_SEE_NOISE_OFF] = L.reset_noise_size(task.n_keepers, task.n_takers)
     return pr

@@ -99,11 +99,11 @@ def state_vector(pos, k, n, m):
 
 
 @njit(cache=True)
-def state_vectors_batch(pos_b, n, m, out):
-    """out[b, k] = state vector of keeper k in game b, for every game and keeper."""
-    for b in range(pos_b.shape[0]):
+def state_vectors_batch(wpos_b, n, m, out):
+    """out[b, k] = state vector of keeper k in game b from its world model wpos_b[b, k]."""
+    for b in range(wpos_b.shape[0]):
         for k in range(n):
-            state_vector_into(pos_b[b], k, n, m, out[b, k])
+            state_vector_into(wpos_b[b, k], k, n, m, out[b, k])
 
 
 def state_of(positions: np.ndarray, keeper: int, n_keepers: int, n_takers: int) -> np.ndarray:

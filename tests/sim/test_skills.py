@@ -5,6 +5,7 @@ import numpy as np
 from keepaway_sim import KeepawayGame, TaskConfig, layout as L
 from keepaway_sim.cycle import make_scratch
 from keepaway_sim.params import pack_params
+from keepaway_sim.perception import copy_truth, make_world_model
 from keepaway_sim.physics import apply_commands, move_all, resolve_collisions
 from keepaway_sim.referee import kickable
 from keepaway_sim.skills import hold_ball, intercept
@@ -155,10 +156,13 @@ def test_a_taker_leaves_a_ball_its_teammate_controls_alone():
     vel = np.zeros_like(pos)
     body = np.zeros(5)
     acc, ctype, c1, c2 = make_scratch(3, 2)
-    taker_commands(pos, vel, body, 3, 2, pr, ctype, c1, c2)
+    wm = make_world_model(3, 2)
+    copy_truth(pos, vel, body, 3, 2, *wm[:4])
+    taker_commands(*wm[:4], 3, 2, pr, ctype, c1, c2)
     assert ctype[3] == CMD_KICK  # the closest taker holds (moves the ball in front of it)
     assert ctype[4] != CMD_DASH  # the other does not run in
     pos[3] = (-1.0, 5.0)  # now nobody controls it: both go for it
     ctype[:] = 0
-    taker_commands(pos, vel, body, 3, 2, pr, ctype, c1, c2)
+    copy_truth(pos, vel, body, 3, 2, *wm[:4])
+    taker_commands(*wm[:4], 3, 2, pr, ctype, c1, c2)
     assert ctype[4] == CMD_DASH

@@ -1,0 +1,472 @@
+"""Each player's world model, built from the soccer server's see and sense_body messages.
+
+Arrays (layout.py): ``wpos``/``wvel`` (P, P+1, 2), ``wbody`` (P, P), ``wconf`` (P, P+1) and
+``wphase`` (P,) int; row a is player a's belief about every player and the ball. Skills and
+decisions read row a only (``wpos[a]`` has the world's layout); physics and referee read the truth.
+
+Sources (read through the project's search tool):
+- rcssserver ``synctimer.cpp``: in synch mode visuals are sent every send_step/4 = 37.5 ms of
+  the 10 ms loop (lcm 300 ms: at 0, 40, 80 | 120, 150, 190 | 230, 270), a new cycle at 0, 100,
+  200, think at 100k + synch_offset (80, keepaway.sh); ``visualsenderplayer.cpp`` (V8, used by
+  the UT players' protocol 12): a player gets every 4th visual tick (normal width, high
+  quality), counted from when it connected, so with phase f = ticks before its first see:
+  f=0 sees in cycles A, B; f=1 in A and B after B's think (used in C); f=2 in A, C; f=3 in B, C.
+  Distances Quantize(exp(Quantize(log(d + EPS), quantize_step)), 0.1) with Quantize(v, q) =
+  rint(v / q) * q, directions and body directions rint to whole degrees; dist_chg = qd *
+  Quantize(dist_chg / d, 0.02) and dir_chg = Quantize(dir_chg, 0.1) from the true relative
+  velocity; beyond unum_far_length 20 m the change fields (ball) or the player number (with
+  the change fields and body direction) are left out with probability (qd - 20) / 20, beyond
+  team_far_length 40 m the team with probability (qd - 40) / 20. ``bodysender.cpp`` (V6+):
+  speed Quantize(|v|, 0.01), its direction truncated to degrees relative to the face.
+- UT Keepaway / UvA Trilearn ``WorldModelUpdate.cc``: after each sense_body the agent moves by
+  the sensed speed / player_decay (its body angle by its own turn), the ball rolls (or takes
+  the agent's own kick), and every player above the confidence threshold is predicted:
+  teammates except number 1 roll out, the opponent fastest to the ball steps 0.3 m towards it,
+  the others shift 0.25 (0.5 if the ball's x speed is beyond 1) m along the ball's x
+  direction; after a see the seen objects are placed from the quantised relative position,
+  velocities from the change fields (the ball's averaged with the prediction when within
+  2 * ball_rand * speed per axis, zeroed when an opponent can kick it, capped at the speed
+  limits), players without a number are mapped to the nearest unseen player of their team.
+  Confidence = 1 - (cycles since seen) / 100; players are predicted above 0.88
+  (PlayerSettings player_conf_thr), the ball is trusted above 0.90 (ball_conf_thr).
+Not modelled: the agent localises itself from flags with a particle filter; here its position
+at a see is the true one and its neck angle the true one rounded to a degree (the error the
+furthest line's direction leaves). ``perception = "exact"`` keeps the timing and prediction but
+passes values unquantised; ``"full"`` gives every player the truth every cycle.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from keepaway_sim import layout as L
+from keepaway_sim.physics import CMD_KICK, CMD_TURN, DEG, clamp, kick_accel, norm_angle
+from keepaway_sim.referee import kickable
+from keepaway_sim.skills import intercept
+
+QUANTIZE_STEP = 0.1          # server quantize_step (players and ball)
+DIST_ROUND = 0.1             # outer quantisation of distances
+CHG_STEP = 0.02              # relative distance-change quantisation
+DIR_CHG_STEP = 0.1           # direction-change quantisation (degrees)
+SPEED_STEP = 0.01            # sense_body speed quantisation
+SERVER_EPS = 1.0e-10
+UNUM_FAR_LENGTH = 20.0
+UNUM_TOO_FAR_LENGTH = 40.0
+TEAM_FAR_LENGTH = 40.0
+TEAM_TOO_FAR_LENGTH = 60.0
+CONF_DECAY = 0.01            # Object::getConfidence: 1 - cycles since seen / 100
+PLAYER_CONF_THR = 0.88       # PlayerSettings: dPlayerConfThr
+BALL_CONF_THR = 0.90         # PlayerSettings: dBallConfThr
+OPP_STEP_FASTEST = 0.3       # fastest opponent's predicted step towards the ball (m)
+N_PHASES = 4                 # visual ticks per see at normal width, high quality
+
+
+@njit(cache=True)
+def make_world_model(n, m):
+    """Zeroed world-model arrays (wpos, wvel, wbody, wconf, wphase) for one game."""
+    p = n + m
+    return (np.zeros((p, p + 1, 2)), np.zeros((p, p + 1, 2)), np.zeros((p, p)),
+            np.zeros((p, p + 1)), np.zeros(p, dtype=np.int64))
+
+
+@njit(cache=True)
+def copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf):
+    """Every player's belief := the true state, fully confident (full-state mode)."""
+    p = n + m
+    for a in range(p):
+        for j in range(p + 1):
+            wpos[a, j, 0] = pos[j, 0]
+            wpos[a, j, 1] = pos[j, 1]
+            wvel[a, j, 0] = vel[j, 0]
+            wvel[a, j, 1] = vel[j, 1]
+            wconf[a, j] = 1.0
+        for j in range(p):
+            wbody[a, j] = body[j]
+
+
+@njit(cache=True)
+def mark_deciders(ist, wpos, n, m, pr):
+    """Keepers that decide: not following a pass through, episode on, ball kickable in their
+    own world model (the UT keeper decides when WM->isBallKickable())."""
+    ball = n + m
+    dec = L.LAST_DEC + n
+    for i in range(n):
+        ist[dec + i] = 1 if (ist[L.DONE] == 0 and i != ist[L.PASSER]
+                             and kickable(wpos[i], i, ball, pr)) else 0
+
+
+# ---- the server's quantisation ----
+@njit(cache=True)
+def quantize(v, q):
+    """Server Quantize: rint(v / q) * q (rint rounds half to even)."""
+    return np.rint(v / q) * q
+
+
+@njit(cache=True)
+def quant_dist(d, qstep):
+    """Distance as the server sends it: Quantize(exp(Quantize(log(d + EPS), qstep)), 0.1)."""
+    return quantize(math.exp(quantize(math.log(d + SERVER_EPS), qstep)), DIST_ROUND)
+
+
+@njit(cache=True)
+def quant_deg(rad):
+    """Direction as the server sends it (Rad2IDegRound): whole degrees, rounded."""
+    return np.rint(rad / DEG)
+
+
+@njit(cache=True)
+def trunc_deg(rad):
+    """sense_body speed direction (Rad2IDeg): whole degrees, truncated towards zero."""
+    return float(int(rad / DEG))
+
+
+@njit(cache=True)
+def change_fields(rx, ry, d, qd, rvx, rvy, exact):
+    """dist_chg, dir_chg (deg) of an object at relative (rx, ry), true distance d, sent
+    distance qd, relative velocity (rvx, rvy) (VisualSenderPlayerV1::calcVel)."""
+    if d == 0.0:
+        return 0.0, 0.0
+    ex = rx / d
+    ey = ry / d
+    dist_chg = rvx * ex + rvy * ey
+    dir_chg = (rvy * ex - rvx * ey) / d / DEG
+    if exact:
+        return dist_chg, dir_chg
+    dir_chg = 0.0 if dir_chg == 0.0 else quantize(dir_chg, DIR_CHG_STEP)
+    return qd * quantize(dist_chg / d, CHG_STEP), dir_chg
+
+
+@njit(cache=True)
+def sees_now(phase, t):
+    """True if a player of this phase gets a see of cycle t's state before deciding in t."""
+    c = t % 3
+    if c == 0:
+        return phase <= 2
+    if c == 1:
+        return phase == 0 or phase == 3
+    return phase == 2 or phase == 3
+
+
+@njit(cache=True)
+def sees_late(phase, t):
+    """True if its see of cycle t's state arrives after t's decision (phase 1, cycle B)."""
+    return phase == 1 and t % 3 == 1
+
+
+# ---- sense_body ----
+@njit(cache=True)
+def sensed_velocity(a, pos, vel, body, wbody, exact):
+    """Agent a's own velocity from sense_body: quantised speed, direction truncated to degrees
+    relative to its face, made global with its believed neck angle."""
+    vx = vel[a, 0]
+    vy = vel[a, 1]
+    speed = math.sqrt(vx * vx + vy * vy)
+    rel = norm_angle(math.atan2(vy, vx) - body[a])
+    if exact:
+        th = rel + body[a]
+    else:
+        speed = quantize(speed, SPEED_STEP)
+        th = trunc_deg(rel) * DEG + wbody[a, a]
+    return speed * math.cos(th), speed * math.sin(th)
+
+
+@njit(cache=True)
+def fastest_opponent(a, n, m, wpos, wvel, wbody, pr):
+    """Opponent of player a that reaches the ball soonest in a's world model."""
+    first = n if a < n else 0
+    count = m if a < n else n
+    best = 1e18
+    k = -1
+    for j in range(first, first + count):
+        t, x, y = intercept(j, wpos[a], wvel[a], wbody[a], n + m, pr)
+        if t < best:
+            best = t
+            k = j
+    return k
+
+
+@njit(cache=True)
+def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1, carg2,
+                 predict_players, exact):
+    """updateAfterSenseMessage of agent a: own state from sense_body, the ball and (if asked)
+    the other players predicted one cycle (module docstring)."""
+    p = n + m
+    ball = p
+    wp = wpos[a]
+    wv = wvel[a]
+    # own body angle: the turn it sent, at the speed it believed it had
+    if ctype[a] == CMD_TURN:
+        speed = math.sqrt(wv[a, 0] ** 2 + wv[a, 1] ** 2)
+        moment = clamp(carg1[a], pr[L.MIN_MOMENT], pr[L.MAX_MOMENT]) * DEG
+        wbody[a, a] = norm_angle(wbody[a, a] + moment / (1.0 + pr[L.INERTIA_MOMENT] * speed))
+    # ball: its own kick if it kicked a ball it believed kickable, else it rolls
+    kicked = ctype[a] == CMD_KICK and kickable(wp, a, ball, pr)
+    if kicked:
+        ax, ay = kick_accel(wp[a, 0], wp[a, 1], wbody[a, a], wp[ball, 0], wp[ball, 1],
+                            carg1[a], carg2[a], pr)
+        bvx = wv[ball, 0] + ax
+        bvy = wv[ball, 1] + ay
+        s = math.sqrt(bvx * bvx + bvy * bvy)
+        if s > pr[L.BALL_SPEED_MAX]:
+            bvx *= pr[L.BALL_SPEED_MAX] / s
+            bvy *= pr[L.BALL_SPEED_MAX] / s
+        wv[ball, 0] = bvx
+        wv[ball, 1] = bvy
+    wp[ball, 0] += wv[ball, 0]
+    wp[ball, 1] += wv[ball, 1]
+    wv[ball, 0] *= pr[L.BALL_DECAY]
+    wv[ball, 1] *= pr[L.BALL_DECAY]
+    if not kicked:
+        first = n if a < n else 0
+        count = m if a < n else n
+        for j in range(first, first + count):
+            if kickable(wp, j, ball, pr):  # an opponent has it: the ball stops
+                wv[ball, 0] = 0.0
+                wv[ball, 1] = 0.0
+                break
+    # own position: moved by the sensed speed / decay; velocity = the sensed one
+    svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
+    wp[a, 0] += svx / pr[L.PLAYER_DECAY]
+    wp[a, 1] += svy / pr[L.PLAYER_DECAY]
+    wv[a, 0] = svx
+    wv[a, 1] = svy
+    # other players
+    own_first = 0 if a < n else n
+    own_count = n if a < n else m
+    fast = -2
+    bvx = wv[ball, 0]
+    for j in range(p):
+        if j == a or wconf[a, j] < PLAYER_CONF_THR:
+            continue
+        teammate = own_first <= j < own_first + own_count
+        if predict_players:
+            if teammate:
+                if j != own_first:  # Trilearn never predicts teammate number 1
+                    wp[j, 0] += wv[j, 0]
+                    wp[j, 1] += wv[j, 1]
+            else:
+                if fast == -2:
+                    fast = fastest_opponent(a, n, m, wpos, wvel, wbody, pr)
+                if j == fast:
+                    ang = math.atan2(wp[ball, 1] - wp[j, 1], wp[ball, 0] - wp[j, 0])
+                    wp[j, 0] += OPP_STEP_FASTEST * math.cos(ang)
+                    wp[j, 1] += OPP_STEP_FASTEST * math.sin(ang)
+                elif bvx > 0.0:
+                    wp[j, 0] += 0.5 if bvx > 1.0 else 0.25
+                else:
+                    wp[j, 0] -= 0.5 if bvx < -1.0 else 0.25
+        if not teammate or j != own_first:
+            wv[j, 0] *= pr[L.PLAYER_DECAY]
+            wv[j, 1] *= pr[L.PLAYER_DECAY]
+
+
+# ---- see ----
+@njit(cache=True)
+def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off, exact):
+    """updateAfterSeeMessage of agent a for the true state (pos, vel, body): see the module
+    docstring. noise[off + a*(2P-1) ...]: its far-object uniforms (ball, then 2 per player)."""
+    p = n + m
+    ball = p
+    wp = wpos[a]
+    wv = wvel[a]
+    u0 = off + a * (2 * p - 1)
+    # own state: position (not localised from flags here), neck angle to a degree, velocity
+    wp[a, 0] = pos[a, 0]
+    wp[a, 1] = pos[a, 1]
+    neck = body[a] if exact else norm_angle(quant_deg(norm_angle(body[a])) * DEG)
+    wbody[a, a] = neck
+    svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
+    wv[a, 0] = svx
+    wv[a, 1] = svy
+    wconf[a, a] = 1.0
+    own_first = 0 if a < n else n
+    own_count = n if a < n else m
+    # players with a number first, then those without one mapped to unseen teammates
+    for unknown_pass in range(2):
+        k = 0
+        for j in range(p):
+            if j == a:
+                continue
+            k += 1
+            rx = pos[j, 0] - pos[a, 0]
+            ry = pos[j, 1] - pos[a, 1]
+            d = math.sqrt(rx * rx + ry * ry)
+            rel = norm_angle(math.atan2(ry, rx) - body[a])
+            qd = d if exact else quant_dist(d, QUANTIZE_STEP)
+            no_team = (qd - TEAM_FAR_LENGTH) / (TEAM_TOO_FAR_LENGTH - TEAM_FAR_LENGTH) \
+                > noise[u0 + 2 * k - 1]
+            no_unum = no_team or (qd - UNUM_FAR_LENGTH) / (
+                UNUM_TOO_FAR_LENGTH - UNUM_FAR_LENGTH) > noise[u0 + 2 * k]
+            if exact:
+                no_team = False
+                no_unum = False
+            if no_unum != (unknown_pass == 1) or no_team:
+                continue
+            qdir = rel if exact else quant_deg(rel) * DEG
+            gx = wp[a, 0] + qd * math.cos(qdir + neck)
+            gy = wp[a, 1] + qd * math.sin(qdir + neck)
+            target = j
+            if no_unum:  # map to the nearest teammate-set member not seen in this see
+                same = own_first <= j < own_first + own_count
+                first = own_first if same else (n if own_first == 0 else 0)
+                count = own_count if same else (m if own_first == 0 else n)
+                target = -1
+                best = 1e18
+                for q in range(first, first + count):
+                    if q == a or wconf[a, q] >= 1.0 or wconf[a, q] < PLAYER_CONF_THR:
+                        continue
+                    dq = (wp[q, 0] - gx) ** 2 + (wp[q, 1] - gy) ** 2
+                    if dq < best:
+                        best = dq
+                        target = q
+                if target < 0:
+                    continue
+            wp[target, 0] = gx
+            wp[target, 1] = gy
+            wconf[a, target] = 1.0
+            if no_unum:
+                continue
+            dchg, achg = change_fields(rx, ry, d, qd, vel[j, 0] - vel[a, 0],
+                                       vel[j, 1] - vel[a, 1], exact)
+            vx, vy = _vel_from_change(qd, qdir, dchg, achg, neck, svx, svy)
+            s = math.sqrt(vx * vx + vy * vy)
+            if s >= (1.0 + pr[L.PLAYER_RAND]) * pr[L.PLAYER_SPEED_MAX]:
+                vx *= pr[L.PLAYER_SPEED_MAX] / s
+                vy *= pr[L.PLAYER_SPEED_MAX] / s
+            wv[j, 0] = vx
+            wv[j, 1] = vy
+            rb = norm_angle(body[j] - body[a])
+            wbody[a, j] = norm_angle(neck + (rb if exact else quant_deg(rb) * DEG))
+    # the ball
+    rx = pos[ball, 0] - pos[a, 0]
+    ry = pos[ball, 1] - pos[a, 1]
+    d = math.sqrt(rx * rx + ry * ry)
+    rel = norm_angle(math.atan2(ry, rx) - body[a])
+    qd = d if exact else quant_dist(d, QUANTIZE_STEP)
+    qdir = rel if exact else quant_deg(rel) * DEG
+    wp[ball, 0] = wp[a, 0] + qd * math.cos(qdir + neck)
+    wp[ball, 1] = wp[a, 1] + qd * math.sin(qdir + neck)
+    wconf[a, ball] = 1.0
+    no_vel = (not exact) and (qd - UNUM_FAR_LENGTH) / (
+        UNUM_TOO_FAR_LENGTH - UNUM_FAR_LENGTH) > noise[u0]
+    vx = wv[ball, 0]
+    vy = wv[ball, 1]
+    if not no_vel:
+        dchg, achg = change_fields(rx, ry, d, qd, vel[ball, 0] - vel[a, 0],
+                                   vel[ball, 1] - vel[a, 1], exact)
+        cx, cy = _vel_from_change(qd, qdir, dchg, achg, neck, svx, svy)
+        tol = 2.0 * pr[L.BALL_RAND] * math.sqrt(vx * vx + vy * vy)
+        if abs(cx - vx) <= tol and abs(cy - vy) <= tol:
+            cx = 0.5 * (cx + vx)
+            cy = 0.5 * (cy + vy)
+        vx = cx
+        vy = cy
+    opp_first = n if a < n else 0
+    opp_count = m if a < n else n
+    opp_has = False
+    if qd > pr[L.KICKABLE_DIST]:
+        for j in range(opp_first, opp_first + opp_count):
+            if kickable(wp, j, ball, pr):
+                opp_has = True
+                break
+    s = math.sqrt(vx * vx + vy * vy)
+    if opp_has:
+        vx = 0.0
+        vy = 0.0
+    elif s > (1.0 + pr[L.BALL_RAND]) * pr[L.BALL_SPEED_MAX]:
+        vx *= pr[L.BALL_SPEED_MAX] / s
+        vy *= pr[L.BALL_SPEED_MAX] / s
+    wv[ball, 0] = vx
+    wv[ball, 1] = vy
+
+
+@njit(cache=True)
+def _vel_from_change(qd, qdir, dchg, achg, neck, avx, avy):
+    """Global velocity from the change fields (Trilearn calculateVelocityDynamicObject)."""
+    c = math.cos(qdir)
+    s = math.sin(qdir)
+    w = achg * DEG * qd
+    rvx = dchg * c - w * s
+    rvy = dchg * s + w * c
+    cn = math.cos(neck)
+    sn = math.sin(neck)
+    return avx + rvx * cn - rvy * sn, avy + rvx * sn + rvy * cn
+
+
+@njit(cache=True)
+def _decay_confidence(n, m, wconf):
+    p = n + m
+    for a in range(p):
+        for j in range(p + 1):
+            if j != a:
+                wconf[a, j] = max(0.0, wconf[a, j] - CONF_DECAY)
+
+
+# ---- entry points used by cycle.py ----
+@njit(cache=True)
+def perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
+                  off):
+    """Sees of the current state that reach their player after it decided (phase 1, cycle B):
+    applied after the commands, before the motion."""
+    mode = int(pr[L.PERCEPTION])
+    if mode == L.PERCEPTION_FULL:
+        return
+    t = ist[L.TOTAL_CYCLES]
+    for a in range(n + m):
+        if sees_late(wphase[a], t):
+            see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off,
+                       mode == L.PERCEPTION_EXACT)
+
+
+@njit(cache=True)
+def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise, off,
+             ctype, carg1, carg2):
+    """The messages of a new cycle (after its motion): sense_body for everyone, then the sees
+    scheduled now; noise[off ...] holds the see_noise_size far-object uniforms."""
+    mode = int(pr[L.PERCEPTION])
+    if mode == L.PERCEPTION_FULL:
+        copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf)
+    else:
+        exact = mode == L.PERCEPTION_EXACT
+        t = ist[L.TOTAL_CYCLES]
+        _decay_confidence(n, m, wconf)
+        for a in range(n + m):
+            see = sees_now(wphase[a], t)
+            sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1,
+                         carg2, not see, exact)
+            if see:
+                see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off,
+                           exact)
+    mark_deciders(ist, wpos, n, m, pr)
+
+
+@njit(cache=True)
+def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
+                   off):
+    """World models for an episode's first state. The first episode starts from the truth and
+    draws each player's see phase (noise[off + see_noise_size ...]); later resets are a new
+    cycle of messages without commands: players not seeing now keep their stale beliefs."""
+    mode = int(pr[L.PERCEPTION])
+    p = n + m
+    if mode == L.PERCEPTION_FULL or ist[L.EPISODE] == 0:
+        copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf)
+        if mode != L.PERCEPTION_FULL:
+            base = off + p * (2 * p - 1)
+            for a in range(p):
+                wphase[a] = min(int(noise[base + a] * N_PHASES), N_PHASES - 1)
+        mark_deciders(ist, wpos, n, m, pr)
+        return
+    no_cmd = np.zeros(p, dtype=np.int64)
+    zero = np.zeros(p)
+    perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise, off,
+             no_cmd, zero, zero)
+
+
+@njit(cache=True)
+def set_world_models(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf):
+    """After placing a scene by hand (KeepawayGame.set_world): every player has just seen it."""
+    copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf)
+    mark_deciders(ist, wpos, n, m, pr)

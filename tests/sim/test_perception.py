@@ -1,0 +1,189 @@
+"""Perception: the server's quantisation, the see schedule, world models vs the truth, modes."""
+
+import math
+
+import numpy as np
+import pytest
+
+from keepaway_sim import BatchedGames, KeepawayGame, KeepawayParams, TaskConfig, layout as L
+from keepaway_sim.perception import (change_fields, quant_deg, quant_dist, quantize, sees_late,
+                                     sees_now, trunc_deg)
+from keepaway_sim.state_vars import state_vector
+
+DEG = math.pi / 180.0
+
+
+def test_distances_quantised_as_the_server_does():
+    # Quantize(exp(Quantize(log(d + 1e-10), 0.1)), 0.1), worked by hand:
+    # 10: log 2.3026 -> 2.3 -> exp 9.9742 -> 10.0; 3.37: 1.2149 -> 1.2 -> 3.3201 -> 3.3;
+    # 25: 3.2189 -> 3.2 -> 24.5325 -> 24.5; landmarks with quantize_step_l 0.01:
+    # 40: 3.6889 -> 3.69 -> 40.0448 -> 40.0
+    assert quant_dist(10.0, 0.1) == pytest.approx(10.0)
+    assert quant_dist(3.37, 0.1) == pytest.approx(3.3)
+    assert quant_dist(25.0, 0.1) == pytest.approx(24.5)
+    assert quant_dist(40.0, 0.01) == pytest.approx(40.0)
+    assert quant_dist(0.5, 0.1) == pytest.approx(0.5)  # log -0.693 -> -0.7 -> 0.4966 -> 0.5
+
+
+def test_directions_round_half_to_even_and_speed_direction_truncates():
+    assert quant_deg(12.5 * DEG) == 12.0  # rint: ties to even
+    assert quant_deg(13.5 * DEG) == 14.0
+    assert quant_deg(-0.4 * DEG) == 0.0
+    assert quant_deg(-179.6 * DEG) == -180.0
+    assert trunc_deg(-12.7 * DEG) == -12.0  # sense_body: (int) truncation
+    assert trunc_deg(12.7 * DEG) == 12.0
+    assert quantize(0.456, 0.01) == pytest.approx(0.46)
+
+
+def test_change_fields_as_the_server_computes_them():
+    # object at (3, 4): d = 5, sent distance 5.0; relative velocity (1, 0):
+    # dist_chg = 5.0 * Quantize(0.6 / 5, 0.02) = 0.6; dir_chg = Quantize(-0.16 rad in deg, 0.1)
+    qd = quant_dist(5.0, 0.1)
+    assert qd == pytest.approx(5.0)
+    dchg, achg = change_fields(3.0, 4.0, 5.0, qd, 1.0, 0.0, False)
+    assert dchg == pytest.approx(0.6)
+    assert achg == pytest.approx(-9.2)
+    dchg, achg = change_fields(3.0, 4.0, 5.0, qd, 1.0, 0.0, True)  # exact mode
+    assert achg == pytest.approx(-0.16 / DEG)
+
+
+def test_see_schedule_two_of_three_cycles_by_phase():
+    # phase: cycles (mod 3) whose state it sees before deciding; phase 1 sees B's state late
+    expected = {0: {0, 1}, 1: {0}, 2: {0, 2}, 3: {1, 2}}
+    for phase, cycles in expected.items():
+        assert {t for t in range(3) if sees_now(phase, t)} == cycles
+        assert sum(sees_now(phase, t) or sees_late(phase, t) for t in range(300)) == 200
+    assert [t for t in range(3) if sees_late(1, t)] == [1]
+
+
+def _exact_game(seed=3):
+    return KeepawayGame(TaskConfig(3, 2), seed=seed, behaviour=KeepawayParams(perception="exact"))
+
+
+def _phases(game):
+    return game._wm[4]
+
+
+def test_exact_world_models_equal_the_truth_right_after_a_see():
+    game = _exact_game()
+    p = game.task.n_players
+    checked = 0
+    moved = 0.0
+    for _ in range(400):
+        game.step({k: 0 for k in game.deciding_keepers()})
+        if game.done:
+            game.reset()
+            continue
+        t = game.total_cycles
+        snap = game.snapshot()
+        pos = game.positions()
+        vel = np.vstack([snap["keeper_vel"], snap["taker_vel"]])
+        for a in range(p):
+            wm = game.world_model(a)
+            if sees_now(_phases(game)[a], t):
+                assert np.allclose(wm["pos"], pos, atol=1e-9)
+                assert np.allclose(wm["vel"][:p], vel, atol=1e-9)
+                assert np.all(wm["conf"] == 1.0)
+                checked += 1
+            else:
+                moved = max(moved, float(np.abs(wm["pos"] - pos).max()))
+    assert checked > 400
+    assert moved > 0.05  # between sees the prediction is not the truth
+
+
+def test_server_world_models_err_within_the_quantisation():
+    game = KeepawayGame(TaskConfig(3, 2), seed=4)
+    p = game.task.n_players
+    worst = 0.0
+    any_error = 0.0
+    for _ in range(300):
+        game.step({k: 0 for k in game.deciding_keepers()})
+        if game.done:
+            game.reset()
+            continue
+        pos = game.positions()
+        for a in range(p):
+            if not sees_now(_phases(game)[a], game.total_cycles):
+                continue
+            wm = game.world_model(a)
+            d = np.hypot(*(pos - pos[a]).T)
+            err = np.hypot(*(wm["pos"] - pos).T)
+            # distance: exp(+-0.05) and +-0.05 m; direction: +-0.5 deg, neck +-0.5 deg
+            bound = 0.052 * d + 0.05 + d * 1.0 * DEG + 1e-6
+            worst = max(worst, float(np.max(err - bound)))
+            any_error = max(any_error, float(err.max()))
+    assert worst <= 0.0
+    assert any_error > 0.01  # quantisation is really applied
+
+
+def test_state_variables_come_from_the_keepers_world_model():
+    game = KeepawayGame(TaskConfig(3, 2), seed=5)
+    differ = False
+    for _ in range(200):
+        for k in range(3):
+            s = game.state(k)
+            assert np.array_equal(s, state_vector(game.world_model(k)["pos"], k, 3, 2))
+            differ |= not np.allclose(s, game.true_state(k))
+        game.step({k: 1 for k in game.deciding_keepers()})
+        if game.done:
+            game.reset()
+    assert differ
+
+
+def test_full_state_mode_is_the_truth_and_draws_no_extra_noise():
+    game = KeepawayGame(TaskConfig(3, 2), seed=6, behaviour=KeepawayParams(perception="full"))
+    assert L.game_noise_sizes(3, 2, L.PERCEPTION_FULL) == (L.cycle_noise_size(3, 2),
+                                                          L.reset_noise_size(3, 2))
+    for _ in range(300):
+        for k in range(3):
+            assert np.array_equal(game.state(k), game.true_state(k))
+        for a in range(5):
+            assert np.array_equal(game.world_model(a)["pos"], game.positions())
+        game.step({k: 2 for k in game.deciding_keepers()})
+        if game.done:
+            game.reset()
+
+
+def test_server_perception_is_seeded_and_batched_equals_per_cycle():
+    task = TaskConfig(3, 2)
+    a = KeepawayGame(task, seed=(9, 1))
+    b = KeepawayGame(task, seed=(9, 1))
+    batch = BatchedGames(task, 2, seed=9, parallel=False)
+    rng = np.random.default_rng(0)
+    for _ in range(600):
+        acts = {k: int(rng.integers(3)) for k in a.deciding_keepers()}
+        assert a.deciding_keepers() == b.deciding_keepers()
+        assert [int(k) for k in np.nonzero(batch.deciding()[1])[0]] == a.deciding_keepers()
+        assert np.array_equal(batch.states()[1], np.array([a.state(k) for k in range(3)]))
+        arr = np.full((2, 3), -1)
+        for k, v in acts.items():
+            arr[1, k] = v
+        ra = a.step(acts)
+        b.step(acts)
+        batch.step(arr)
+        assert np.array_equal(a.positions(), b.positions())
+        assert np.array_equal(a.positions(), batch.positions()[1]) or ra.done
+        if ra.done:
+            a.reset()
+            b.reset()
+
+
+def test_see_phases_are_drawn_once_per_game():
+    game = KeepawayGame(TaskConfig(3, 2), seed=11)
+    phases = _phases(game).copy()
+    assert set(phases) <= {0, 1, 2, 3}
+    seen = set()
+    for s in range(8):
+        seen |= set(_phases(KeepawayGame(TaskConfig(3, 2), seed=s)))
+    assert len(seen) > 1
+    for _ in range(400):
+        game.step({})
+        if game.done:
+            game.reset()
+    assert game.episode >= 1
+    assert np.array_equal(_phases(game), phases)
+
+
+def test_unknown_perception_mode_is_rejected():
+    with pytest.raises(ValueError, match="perception"):
+        KeepawayParams(perception="telepathy")
