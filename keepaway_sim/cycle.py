@@ -52,7 +52,8 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     see_off = off + int(pr[L.SEE_NOISE_OFF])
     perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
                   see_off)
-    apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr)
+    apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr,
+                   off + 2 + 3 * p + n)  # = layout.kick_noise_offset(n, m)
     move_all(pos, vel, acc, noise, off, p, pr)
     if pr[L.COLLISIONS] > 0.0:
         resolve_collisions(pos, vel, p, pr)
