@@ -1,12 +1,14 @@
 """Simulator throughput: simulated cycles per wall-clock second, hand-coded keepers.
 
 Usage: python benchmarks/sim_throughput.py [--seconds 2] [--repeats 5] [--games 64]
+                                         [--perception server,full] [--tasks 3v2,4v3,5v4]
 Measures (1) the per-cycle Python API (KeepawayGame + make_policy, as the trainer drives it),
 (2) the batched kernel with one game, (3) B games serial and (4) B games on numba threads, for
 3v2, 4v3 and 5v4; each as mean +- 95% CI over repeats, per wall-clock second and per CPU
 second of this process (the latter is what an unshared core gives; on a loaded machine the
-wall figure is lower), plus CPU microseconds per cycle. Also the cold JIT compile time (fresh
-cache directory, in a subprocess).
+wall figure is lower), plus CPU microseconds per cycle, for each perception mode asked for
+(KeepawayParams.perception). Also the cold JIT compile time (fresh cache directory, in a
+subprocess).
 """
 
 from __future__ import annotations
@@ -21,14 +23,15 @@ import time
 import numpy as np
 from scipy import stats
 
-from keepaway_sim import BatchedGames, KeepawayGame, TaskConfig, make_policy
+from keepaway_sim import BatchedGames, KeepawayGame, KeepawayParams, TaskConfig, make_policy
 
-TASKS = [TaskConfig(3, 2), TaskConfig(4, 3), TaskConfig(5, 4)]
+TASKS = {"3v2": TaskConfig(3, 2), "4v3": TaskConfig(4, 3), "5v4": TaskConfig(5, 4)}
 
 
-def per_cycle_api(task: TaskConfig, seconds: float, seed: int) -> tuple[float, float]:
+def per_cycle_api(task: TaskConfig, seconds: float, seed: int,
+                  behaviour: KeepawayParams) -> tuple[float, float]:
     """(cycles per wall second, cycles per CPU second) of the trainer-style Python loop."""
-    game = KeepawayGame(task, seed=seed)
+    game = KeepawayGame(task, seed=seed, behaviour=behaviour)
     pol = make_policy("hand_coded", task)
     game.step({})
     cycles = 0
@@ -43,9 +46,9 @@ def per_cycle_api(task: TaskConfig, seconds: float, seed: int) -> tuple[float, f
 
 
 def batched(task: TaskConfig, n_games: int, parallel: bool, seconds: float,
-            seed: int) -> tuple[float, float]:
+            seed: int, behaviour: KeepawayParams) -> tuple[float, float]:
     """(cycles per wall second, cycles per CPU second, all threads) of BatchedGames.run."""
-    games = BatchedGames(task, n_games, seed=seed, parallel=parallel)
+    games = BatchedGames(task, n_games, seed=seed, parallel=parallel, behaviour=behaviour)
     games.run("hand_coded", 20)
     chunk = max(50, int(20000 / n_games))
     before = games.total_cycles
@@ -81,7 +84,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--games", type=int, default=64, help="games in the batched rows")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--skip-compile", action="store_true")
+    p.add_argument("--perception", default="server,full",
+                   help="comma-separated KeepawayParams.perception modes to measure")
+    p.add_argument("--tasks", default="3v2,4v3,5v4", help="comma-separated, of 3v2,4v3,5v4")
     args = p.parse_args(argv)
+    try:
+        behaviours = [KeepawayParams(perception=x) for x in args.perception.split(",")]
+        tasks = [TASKS[t] for t in args.tasks.split(",")]
+    except (ValueError, KeyError) as exc:
+        p.error(f"bad --perception or --tasks: {exc}")
     import numba
 
     print(f"numba threads {numba.get_num_threads()}, {args.repeats} repeats x "
@@ -89,22 +100,24 @@ def main(argv: list[str] | None = None) -> int:
     if not args.skip_compile:
         print(f"cold JIT compile (import + first step + first batched run): "
               f"{cold_compile_seconds():.1f} s")
-    modes = [("per-cycle API (KeepawayGame + policy)", lambda t: per_cycle_api(
-        t, args.seconds, args.seed)),
-        ("batched kernel, 1 game", lambda t: batched(t, 1, False, args.seconds, args.seed)),
+    modes = [("per-cycle API (KeepawayGame + policy)", lambda t, b: per_cycle_api(
+        t, args.seconds, args.seed, b)),
+        ("batched kernel, 1 game", lambda t, b: batched(t, 1, False, args.seconds, args.seed,
+                                                         b)),
         (f"batched kernel, {args.games} games, serial",
-         lambda t: batched(t, args.games, False, args.seconds, args.seed)),
+         lambda t, b: batched(t, args.games, False, args.seconds, args.seed, b)),
         (f"batched kernel, {args.games} games, parallel",
-         lambda t: batched(t, args.games, True, args.seconds, args.seed))]
-    print("| mode | task | cycles per wall s | cycles per CPU s | CPU us per cycle |")
-    print("|---|---|---|---|---|")
+         lambda t, b: batched(t, args.games, True, args.seconds, args.seed, b))]
+    print("| mode | perception | task | cycles per wall s | cycles per CPU s | CPU us per cycle |")
+    print("|---|---|---|---|---|---|")
     for label, fn in modes:
-        for task in TASKS:
-            pairs = [fn(task) for _ in range(args.repeats)]
-            mw, hw = mean_ci([w for w, _ in pairs])
-            mc, hc = mean_ci([c for _, c in pairs])
-            print(f"| {label} | {task.name} | {mw:,.0f} +- {hw:,.0f} | {mc:,.0f} +- {hc:,.0f} | "
-                  f"{1e6 / mc:.2f} |", flush=True)
+        for task in tasks:
+            for beh in behaviours:
+                pairs = [fn(task, beh) for _ in range(args.repeats)]
+                mw, hw = mean_ci([w for w, _ in pairs])
+                mc, hc = mean_ci([c for _, c in pairs])
+                print(f"| {label} | {beh.perception} | {task.name} | {mw:,.0f} +- {hw:,.0f} | "
+                      f"{mc:,.0f} +- {hc:,.0f} | {1e6 / mc:.2f} |", flush=True)
     return 0
 
 

@@ -54,14 +54,20 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
         pass_ball(p, ist[L.PASS_TARGET], wpos[p], wvel[p], wbody[p], ctype, carg1, carg2, ball,
                   pr)
         any_decider = True
+    shared = pr[L.PERCEPTION] == L.PERCEPTION_FULL  # every view is the truth: decide once
+    chaser = -1
+    fx = 0.0
+    fy = 0.0
     for i in range(n):
         if ctype[i] != CMD_NONE or ist[dec + i] == 1:
             continue
         pos, vel, body = wpos[i], wvel[i], wbody[i]
-        chaser = -1
-        fx = pos[ball, 0]  # where the next pass will come from
-        fy = pos[ball, 1]
-        if not any_decider:
+        if shared and chaser != -1:
+            pass
+        elif not any_decider:
+            chaser = -1
+            fx = pos[ball, 0]  # where the next pass will come from
+            fy = pos[ball, 1]
             # UT: intercept if this keeper is the teammate that reaches the ball soonest
             best = 1e18
             for k in range(n):
@@ -73,6 +79,9 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
                     chaser = k
                     fx = x
                     fy = y
+        else:
+            fx = pos[ball, 0]
+            fy = pos[ball, 1]
         if i == chaser:
             if not go_to_point(i, fx, fy, 0.3, pos, vel, body, ctype, carg1, carg2, pr):
                 face_point(i, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)

@@ -162,11 +162,12 @@ class KeepawayParams:
     it; the turnover is declared at the next cycle's check, after the ball-out check; the reset
     rotates the corner assignment over all keepers. False: the earlier simplified rule (any
     cycle without a taker resets, turnover declared at once, rotation over three corners)."""
-    perception: str = "server"
+    perception: str = "full"
     """What the players act on (perception.py): "server" = world models built from the
     server's quantised see (2 of 3 cycles) and sense_body messages, as the UT players do;
     "exact" = the same timing and prediction without quantisation; "full" = the true state
-    every cycle (noise-free full-state mode)."""
+    every cycle (noise-free full-state mode). Still "full" by default: "server" is about 3x
+    slower per cycle and slows early learning (docs/benchmarks.md, Perception)."""
 
     def __post_init__(self) -> None:
         if self.perception not in L.PERCEPTION_MODES:

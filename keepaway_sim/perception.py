@@ -164,7 +164,7 @@ def sensed_velocity(a, pos, vel, body, wbody, exact):
     vx = vel[a, 0]
     vy = vel[a, 1]
     speed = math.sqrt(vx * vx + vy * vy)
-    rel = norm_angle(math.atan2(vy, vx) - body[a])
+    rel = _wrap(math.atan2(vy, vx) - body[a])
     if exact:
         th = rel + body[a]
     else:
@@ -264,6 +264,56 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, c
 
 
 # ---- see ----
+# cos/sin of whole degrees 0..359 and exp of the quantised log-distances, for the hot loop
+# (built with libm's exp, as the server's std::exp)
+COS_DEG = np.array([math.cos(k * math.pi / 180.0) for k in range(360)])
+SIN_DEG = np.array([math.sin(k * math.pi / 180.0) for k in range(360)])
+_EXP_LO = -240
+EXP_Q = np.array([math.exp(k * QUANTIZE_STEP) for k in range(_EXP_LO, 80)])
+
+
+@njit(cache=True)
+def _wrap(a):
+    """norm_angle for |a| < 3 pi without a floating modulo."""
+    if a >= math.pi:
+        return a - 2.0 * math.pi
+    if a < -math.pi:
+        return a + 2.0 * math.pi
+    return a
+
+
+@njit(cache=True)
+def _quant_dist_fast(d):
+    """quant_dist(d, QUANTIZE_STEP) with the exp looked up (the same value)."""
+    k = int(np.rint(math.log(d + SERVER_EPS) / QUANTIZE_STEP))
+    if k < _EXP_LO or k >= _EXP_LO + EXP_Q.shape[0]:
+        return quant_dist(d, QUANTIZE_STEP)
+    return np.rint(EXP_Q[k - _EXP_LO] / DIST_ROUND) * DIST_ROUND
+
+
+@njit(cache=True)
+def _look(pos, a, j, ba, neck, neck_deg, exact):
+    """What a's see says about object j: relative offset, true and sent distance, sent
+    direction (cos/sin relative to the neck and global with the believed neck)."""
+    rx = pos[j, 0] - pos[a, 0]
+    ry = pos[j, 1] - pos[a, 1]
+    d = math.sqrt(rx * rx + ry * ry)
+    rel = _wrap(math.atan2(ry, rx) - ba)
+    if exact:
+        return (rx, ry, d, d, math.cos(rel), math.sin(rel), math.cos(rel + neck),
+                math.sin(rel + neck))
+    qdeg = int(np.rint(rel / DEG))
+    g = (qdeg + neck_deg) % 360
+    return (rx, ry, d, _quant_dist_fast(d), COS_DEG[qdeg % 360], SIN_DEG[qdeg % 360],
+            COS_DEG[g], SIN_DEG[g])
+
+
+@njit(cache=True)
+def _far(qd, far_length, too_far_length):
+    """The server's probability of leaving a field out at sent distance qd."""
+    return (qd - far_length) / (too_far_length - far_length)
+
+
 @njit(cache=True)
 def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off, exact):
     """updateAfterSeeMessage of agent a for the true state (pos, vel, body): see the module
@@ -273,102 +323,109 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off
     wp = wpos[a]
     wv = wvel[a]
     u0 = off + a * (2 * p - 1)
+    ba = body[a]
     # own state: position (not localised from flags here), neck angle to a degree, velocity
     wp[a, 0] = pos[a, 0]
     wp[a, 1] = pos[a, 1]
-    neck = body[a] if exact else norm_angle(quant_deg(norm_angle(body[a])) * DEG)
+    if exact:
+        neck = ba
+        neck_deg = 0
+    else:
+        neck_deg = int(np.rint(_wrap(ba) / DEG))
+        neck = _wrap(neck_deg * DEG)
     wbody[a, a] = neck
+    cn = math.cos(neck)
+    sn = math.sin(neck)
     svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
     wv[a, 0] = svx
     wv[a, 1] = svy
     wconf[a, a] = 1.0
     own_first = 0 if a < n else n
     own_count = n if a < n else m
-    # players with a number first, then those without one mapped to unseen teammates
-    for unknown_pass in range(2):
-        k = 0
-        for j in range(p):
-            if j == a:
+    n_unknown = 0
+    ux = np.empty(p)
+    uy = np.empty(p)
+    uteam = np.empty(p, dtype=np.int64)
+    k = 0
+    for j in range(p):
+        if j == a:
+            continue
+        k += 1
+        rx, ry, d, qd, cq, sq, cg, sg = _look(pos, a, j, ba, neck, neck_deg, exact)
+        gx = wp[a, 0] + qd * cg
+        gy = wp[a, 1] + qd * sg
+        if not exact and qd > UNUM_FAR_LENGTH:
+            if _far(qd, TEAM_FAR_LENGTH, TEAM_TOO_FAR_LENGTH) > noise[u0 + 2 * k - 1]:
+                continue  # not even the team: unusable
+            if _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) > noise[u0 + 2 * k]:
+                ux[n_unknown] = gx  # no number: mapped below
+                uy[n_unknown] = gy
+                uteam[n_unknown] = 1 if own_first <= j < own_first + own_count else 0
+                n_unknown += 1
                 continue
-            k += 1
-            rx = pos[j, 0] - pos[a, 0]
-            ry = pos[j, 1] - pos[a, 1]
-            d = math.sqrt(rx * rx + ry * ry)
-            rel = norm_angle(math.atan2(ry, rx) - body[a])
-            qd = d if exact else quant_dist(d, QUANTIZE_STEP)
-            no_team = (qd - TEAM_FAR_LENGTH) / (TEAM_TOO_FAR_LENGTH - TEAM_FAR_LENGTH) \
-                > noise[u0 + 2 * k - 1]
-            no_unum = no_team or (qd - UNUM_FAR_LENGTH) / (
-                UNUM_TOO_FAR_LENGTH - UNUM_FAR_LENGTH) > noise[u0 + 2 * k]
-            if exact:
-                no_team = False
-                no_unum = False
-            if no_unum != (unknown_pass == 1) or no_team:
+        wp[j, 0] = gx
+        wp[j, 1] = gy
+        wconf[a, j] = 1.0
+        dchg, achg = change_fields(rx, ry, d, qd, vel[j, 0] - vel[a, 0], vel[j, 1] - vel[a, 1],
+                                   exact)
+        w = achg * DEG * qd
+        rvx = dchg * cq - w * sq
+        rvy = dchg * sq + w * cq
+        vx = svx + rvx * cn - rvy * sn
+        vy = svy + rvx * sn + rvy * cn
+        s = math.sqrt(vx * vx + vy * vy)
+        if s >= (1.0 + pr[L.PLAYER_RAND]) * pr[L.PLAYER_SPEED_MAX]:
+            vx *= pr[L.PLAYER_SPEED_MAX] / s
+            vy *= pr[L.PLAYER_SPEED_MAX] / s
+        wv[j, 0] = vx
+        wv[j, 1] = vy
+        rb = _wrap(body[j] - ba)
+        if exact:
+            wbody[a, j] = _wrap(neck + rb)
+        else:
+            wbody[a, j] = _wrap((neck_deg + int(np.rint(rb / DEG))) * DEG)
+    for u in range(n_unknown):  # mapUnknownPlayers: nearest unseen member of that team
+        first = own_first if uteam[u] == 1 else (n if own_first == 0 else 0)
+        count = own_count if uteam[u] == 1 else (m if own_first == 0 else n)
+        target = -1
+        best = 1e18
+        for q in range(first, first + count):
+            if q == a or wconf[a, q] >= 1.0 or wconf[a, q] < PLAYER_CONF_THR:
                 continue
-            qdir = rel if exact else quant_deg(rel) * DEG
-            gx = wp[a, 0] + qd * math.cos(qdir + neck)
-            gy = wp[a, 1] + qd * math.sin(qdir + neck)
-            target = j
-            if no_unum:  # map to the nearest teammate-set member not seen in this see
-                same = own_first <= j < own_first + own_count
-                first = own_first if same else (n if own_first == 0 else 0)
-                count = own_count if same else (m if own_first == 0 else n)
-                target = -1
-                best = 1e18
-                for q in range(first, first + count):
-                    if q == a or wconf[a, q] >= 1.0 or wconf[a, q] < PLAYER_CONF_THR:
-                        continue
-                    dq = (wp[q, 0] - gx) ** 2 + (wp[q, 1] - gy) ** 2
-                    if dq < best:
-                        best = dq
-                        target = q
-                if target < 0:
-                    continue
-            wp[target, 0] = gx
-            wp[target, 1] = gy
+            dq = (wp[q, 0] - ux[u]) ** 2 + (wp[q, 1] - uy[u]) ** 2
+            if dq < best:
+                best = dq
+                target = q
+        if target >= 0:
+            wp[target, 0] = ux[u]
+            wp[target, 1] = uy[u]
             wconf[a, target] = 1.0
-            if no_unum:
-                continue
-            dchg, achg = change_fields(rx, ry, d, qd, vel[j, 0] - vel[a, 0],
-                                       vel[j, 1] - vel[a, 1], exact)
-            vx, vy = _vel_from_change(qd, qdir, dchg, achg, neck, svx, svy)
-            s = math.sqrt(vx * vx + vy * vy)
-            if s >= (1.0 + pr[L.PLAYER_RAND]) * pr[L.PLAYER_SPEED_MAX]:
-                vx *= pr[L.PLAYER_SPEED_MAX] / s
-                vy *= pr[L.PLAYER_SPEED_MAX] / s
-            wv[j, 0] = vx
-            wv[j, 1] = vy
-            rb = norm_angle(body[j] - body[a])
-            wbody[a, j] = norm_angle(neck + (rb if exact else quant_deg(rb) * DEG))
     # the ball
-    rx = pos[ball, 0] - pos[a, 0]
-    ry = pos[ball, 1] - pos[a, 1]
-    d = math.sqrt(rx * rx + ry * ry)
-    rel = norm_angle(math.atan2(ry, rx) - body[a])
-    qd = d if exact else quant_dist(d, QUANTIZE_STEP)
-    qdir = rel if exact else quant_deg(rel) * DEG
-    wp[ball, 0] = wp[a, 0] + qd * math.cos(qdir + neck)
-    wp[ball, 1] = wp[a, 1] + qd * math.sin(qdir + neck)
+    rx, ry, d, qd, cq, sq, cg, sg = _look(pos, a, ball, ba, neck, neck_deg, exact)
+    wp[ball, 0] = wp[a, 0] + qd * cg
+    wp[ball, 1] = wp[a, 1] + qd * sg
     wconf[a, ball] = 1.0
-    no_vel = (not exact) and (qd - UNUM_FAR_LENGTH) / (
-        UNUM_TOO_FAR_LENGTH - UNUM_FAR_LENGTH) > noise[u0]
     vx = wv[ball, 0]
     vy = wv[ball, 1]
-    if not no_vel:
+    if exact or _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) <= noise[u0]:
         dchg, achg = change_fields(rx, ry, d, qd, vel[ball, 0] - vel[a, 0],
                                    vel[ball, 1] - vel[a, 1], exact)
-        cx, cy = _vel_from_change(qd, qdir, dchg, achg, neck, svx, svy)
+        w = achg * DEG * qd
+        rvx = dchg * cq - w * sq
+        rvy = dchg * sq + w * cq
+        cx = svx + rvx * cn - rvy * sn
+        cy = svy + rvx * sn + rvy * cn
         tol = 2.0 * pr[L.BALL_RAND] * math.sqrt(vx * vx + vy * vy)
         if abs(cx - vx) <= tol and abs(cy - vy) <= tol:
             cx = 0.5 * (cx + vx)
             cy = 0.5 * (cy + vy)
         vx = cx
         vy = cy
-    opp_first = n if a < n else 0
-    opp_count = m if a < n else n
     opp_has = False
     if qd > pr[L.KICKABLE_DIST]:
-        for j in range(opp_first, opp_first + opp_count):
+        first = n if a < n else 0
+        count = m if a < n else n
+        for j in range(first, first + count):
             if kickable(wp, j, ball, pr):
                 opp_has = True
                 break
@@ -381,19 +438,6 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off
         vy *= pr[L.BALL_SPEED_MAX] / s
     wv[ball, 0] = vx
     wv[ball, 1] = vy
-
-
-@njit(cache=True)
-def _vel_from_change(qd, qdir, dchg, achg, neck, avx, avy):
-    """Global velocity from the change fields (Trilearn calculateVelocityDynamicObject)."""
-    c = math.cos(qdir)
-    s = math.sin(qdir)
-    w = achg * DEG * qd
-    rvx = dchg * c - w * s
-    rvy = dchg * s + w * c
-    cn = math.cos(neck)
-    sn = math.sin(neck)
-    return avx + rvx * cn - rvy * sn, avy + rvx * sn + rvy * cn
 
 
 @njit(cache=True)

@@ -11,6 +11,7 @@ from keepaway_sim.perception import (change_fields, quant_deg, quant_dist, quant
 from keepaway_sim.state_vars import state_vector
 
 DEG = math.pi / 180.0
+SERVER = KeepawayParams(perception="server")
 
 
 def test_distances_quantised_as_the_server_does():
@@ -92,7 +93,7 @@ def test_exact_world_models_equal_the_truth_right_after_a_see():
 
 
 def test_server_world_models_err_within_the_quantisation():
-    game = KeepawayGame(TaskConfig(3, 2), seed=4)
+    game = KeepawayGame(TaskConfig(3, 2), seed=4, behaviour=SERVER)
     p = game.task.n_players
     worst = 0.0
     any_error = 0.0
@@ -117,7 +118,7 @@ def test_server_world_models_err_within_the_quantisation():
 
 
 def test_state_variables_come_from_the_keepers_world_model():
-    game = KeepawayGame(TaskConfig(3, 2), seed=5)
+    game = KeepawayGame(TaskConfig(3, 2), seed=5, behaviour=SERVER)
     differ = False
     for _ in range(200):
         for k in range(3):
@@ -146,9 +147,9 @@ def test_full_state_mode_is_the_truth_and_draws_no_extra_noise():
 
 def test_server_perception_is_seeded_and_batched_equals_per_cycle():
     task = TaskConfig(3, 2)
-    a = KeepawayGame(task, seed=(9, 1))
-    b = KeepawayGame(task, seed=(9, 1))
-    batch = BatchedGames(task, 2, seed=9, parallel=False)
+    a = KeepawayGame(task, seed=(9, 1), behaviour=SERVER)
+    b = KeepawayGame(task, seed=(9, 1), behaviour=SERVER)
+    batch = BatchedGames(task, 2, seed=9, parallel=False, behaviour=SERVER)
     rng = np.random.default_rng(0)
     for _ in range(600):
         acts = {k: int(rng.integers(3)) for k in a.deciding_keepers()}
@@ -169,12 +170,12 @@ def test_server_perception_is_seeded_and_batched_equals_per_cycle():
 
 
 def test_see_phases_are_drawn_once_per_game():
-    game = KeepawayGame(TaskConfig(3, 2), seed=11)
+    game = KeepawayGame(TaskConfig(3, 2), seed=11, behaviour=SERVER)
     phases = _phases(game).copy()
     assert set(phases) <= {0, 1, 2, 3}
     seen = set()
     for s in range(8):
-        seen |= set(_phases(KeepawayGame(TaskConfig(3, 2), seed=s)))
+        seen |= set(_phases(KeepawayGame(TaskConfig(3, 2), seed=s, behaviour=SERVER)))
     assert len(seen) > 1
     for _ in range(400):
         game.step({})
