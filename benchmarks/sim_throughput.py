@@ -84,6 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--games", type=int, default=64, help="games in the batched rows")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--skip-compile", action="store_true")
+    p.add_argument("--physics", default="v9", help="physics preset (default %(default)s)")
     p.add_argument("--perception", default="server,full",
                    help="comma-separated KeepawayParams.perception modes to measure")
     p.add_argument("--tasks", default="3v2,4v3,5v4", help="comma-separated, of 3v2,4v3,5v4")
@@ -96,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     import numba
 
     print(f"numba threads {numba.get_num_threads()}, {args.repeats} repeats x "
-          f"{args.seconds:g} s each, os.getloadavg() = {os.getloadavg()}")
+          f"{args.seconds:g} s each, physics {args.physics}, os.getloadavg() = {os.getloadavg()}")
     if not args.skip_compile:
         print(f"cold JIT compile (import + first step + first batched run): "
               f"{cold_compile_seconds():.1f} s")
@@ -111,7 +112,8 @@ def main(argv: list[str] | None = None) -> int:
     print("| mode | perception | task | cycles per wall s | cycles per CPU s | CPU us per cycle |")
     print("|---|---|---|---|---|---|")
     for label, fn in modes:
-        for task in tasks:
+        for base in tasks:
+            task = TaskConfig(base.n_keepers, base.n_takers, base.region_size_m, args.physics)
             for beh in behaviours:
                 pairs = [fn(task, beh) for _ in range(args.repeats)]
                 mw, hw = mean_ci([w for w, _ in pairs])

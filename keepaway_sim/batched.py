@@ -295,8 +295,8 @@ class BatchedGames:
 
 def run_episodes(task: TaskConfig, policy: str, n_episodes: int, seed: int = 0,
                  noise: bool = True, n_games: int = 16, params: ServerParams | None = None,
-                 parallel: bool = True, behaviour: KeepawayParams | None = None
-                 ) -> EpisodeRecords:
+                 parallel: bool = True,
+                 behaviour: KeepawayParams | None = None) -> EpisodeRecords:
     """n_episodes complete episodes of a benchmark policy: the first ceil(N/B) of each game.
 
     Ordered by (episode index within its game, game) and cut to n_episodes, so the sample does

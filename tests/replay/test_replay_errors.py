@@ -1,7 +1,6 @@
 """Bad inputs of replay and the offline keeper: one-line errors, non-zero exits, before any ROS."""
 from __future__ import annotations
 
-import struct
 import subprocess
 import sys
 
@@ -59,9 +58,13 @@ def truncated(tmp_path):
         for m in reader.messages(decode=False):
             w.write(m.topic, m.data, m.log_time_ns)
     data = small.read_bytes()
-    (summary_start,) = struct.unpack_from("<Q", data, len(data) - 8 - 29 + 9)  # footer record
+    from mcap.reader import make_reader
+    with open(small, "rb") as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes,
+                        key=lambda c: c.chunk_start_offset)
+    last = chunks[int(len(chunks) * 0.85)]  # cut inside a chunk 85% of the way through
     cut = tmp_path / "cut.mcap"
-    cut.write_bytes(data[:int(summary_start * 0.85)])
+    cut.write_bytes(data[:last.chunk_start_offset + last.chunk_length // 2])
     return full, cut
 
 
@@ -87,7 +90,7 @@ def test_unknown_topic(tmp_path, capsys):
 def test_bad_options_exit_2(tmp_path, capsys):
     for argv, message in ((["b.mcap", "--rate", "0"], "--rate must be > 0"),
                           (["b.mcap", "--rate", "2", "--fast"], "not allowed with argument"),
-                          (["b.mcap", "--episodes", "3"], "invalid episode_range value: '3'")):
+                          (["b.mcap", "--episodes", "3"], "episodes must look like FIRST:LAST")):
         with pytest.raises(SystemExit) as exc:
             replay_main(argv)
         assert exc.value.code == 2 and message in capsys.readouterr().err
@@ -118,7 +121,7 @@ def test_ros2_run_replay_reports_a_missing_bag(tmp_path):
     (["--target-params", '{"bogus": 1}'], "bogus"),
     (["--agent", "taker_1"], "agent id must look like 'keeper_0'"),
     (["--method", "complexify"], "method complexify needs --source CHECKPOINT.npz"),
-    (["--last", "0"], "--last must be >= 1"),
+    (["--last", "0"], "argument --last: must be in [1"),
 ])
 def test_offline_keeper_rejects_bad_options(argv, message, capsys):
     with pytest.raises(SystemExit) as exc:
