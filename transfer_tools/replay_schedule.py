@@ -53,7 +53,7 @@ class EpisodeSpan:
     """One finished episode of a bag, from its EpisodeSummary."""
 
     episode: int
-    start_ns: int  # simulated time before its first cycle
+    start_ns: int  # simulated time of its first state (cycle 0)
     end_ns: int  # simulated time of its last cycle
     duration_cycles: int
     end_reason: int  # EpisodeSummary.END_*
@@ -85,9 +85,11 @@ def episode_spans(reader: BagReader) -> list[EpisodeSpan]:
 
 
 def episode_at(spans: list[EpisodeSpan], sim_ns: int) -> int:
-    """The episode whose span (start, end] holds sim_ns; after the last one: the next; else -1."""
+    """The episode whose span [start, end] holds sim_ns (the earlier one where an end and the
+    next start meet, as in bags of before the end cycle was stamped apart); after the last one:
+    the next; else -1."""
     for span in spans:
-        if span.start_ns < sim_ns <= span.end_ns:
+        if span.start_ns <= sim_ns <= span.end_ns:
             return span.episode
     if spans and sim_ns > spans[-1].end_ns:
         return spans[-1].episode + 1

@@ -3,6 +3,11 @@
 lockstep: wait on the wait set until every due decision of this cycle arrived or the timeout
 passed (a keeper that missed its previous decision gets the short absent timeout). realtime: one
 cycle per cycle_ms of wall time; whatever did not arrive by the next tick is defaulted.
+
+Simulated time (the stamps and /clock): the game's cycles plus one cycle per episode end, the
+cycle in which the terminal states go out (the next episode starts in the cycle after). So every
+state message has its own stamp, each batch of states follows the /clock message of its time, and
+in realtime each tick publishes one /clock and one state per keeper.
 """
 
 from __future__ import annotations
@@ -41,14 +46,20 @@ class SimLoop:
         self.wait.close()
 
     # ---- publishing -------------------------------------------------------------------------
+    def sim_cycles(self) -> int:
+        """Simulated time in cycles: the game's cycles plus one per finished episode (its end)."""
+        g = self.sim.game
+        return g.total_cycles + g.episode
+
     def publish_states(self, end_reason: int) -> None:
-        """Every agent's AgentState for the game's current cycle (terminal if end_reason)."""
+        """/clock, then every agent's AgentState for the current cycle (terminal if end_reason)."""
         sim, g = self.sim, self.sim.game
         t0 = time.perf_counter()
         due = () if end_reason else g.deciding_keepers()
-        episode, cycle, total = g.episode, g.cycle, g.total_cycles
+        episode, cycle, total = g.episode, g.cycle, self.sim_cycles()
         states = [g.state(k) for k in range(len(sim.states))]
         t1 = time.perf_counter()
+        self.publish_clock(total)
         for k, msg in enumerate(sim.states):
             sim.views[k][:] = states[k]
             T.stamp_from_cycles(msg.stamp, total)
@@ -60,13 +71,15 @@ class SimLoop:
         self.t_game += t1 - t0
         self.t_publish += time.perf_counter() - t1
 
-    def publish_clock(self) -> None:
-        sim = self.sim
-        T.stamp_from_cycles(sim.clock.clock, sim.game.total_cycles)
+    def publish_clock(self, sim_cycles: int) -> None:
+        """/clock at sim_cycles; the field markers too every field_every game cycles (after a
+        step: a reset's positions get none, as recorded_episodes expects)."""
+        sim, g = self.sim, self.sim.game
+        T.stamp_from_cycles(sim.clock.clock, sim_cycles)
         sim.clock_pub.publish(sim.clock)
         every = sim.cfg.field_every
-        if every and sim.game.total_cycles % every == 0:
-            sim.field_pub.publish(sim.field.update(sim.game.positions(), sim.clock.clock))
+        if every and g.cycle and g.total_cycles % every == 0:
+            sim.field_pub.publish(sim.field.update(g.positions(), sim.clock.clock))
 
     def end_episode(self, reason: str) -> None:
         """Terminal states, the EpisodeSummary, a progress line; then the next episode."""
@@ -74,7 +87,7 @@ class SimLoop:
         code = END_CODES[reason]
         self.publish_states(code)
         msg = sim.summary_msg
-        T.stamp_from_cycles(msg.stamp, g.total_cycles)
+        T.stamp_from_cycles(msg.stamp, self.sim_cycles())
         msg.episode, msg.duration_cycles = g.episode, g.cycle
         msg.duration_s = T.CYCLE_S * g.cycle
         msg.end_reason, msg.total_cycles = code, g.total_cycles
@@ -116,7 +129,6 @@ class SimLoop:
                 self.absent[k] = False
             elif k in res.defaulted:
                 self.absent[k] = True
-        self.publish_clock()
         if res.done:
             self.end_episode(res.end_reason)
 
@@ -175,25 +187,31 @@ class SimLoop:
             pub.wait_for_all_acked(rclpy_duration(timeout_s))
 
     def run_realtime(self) -> None:
-        sim = self.sim
-        period = sim.cfg.cycle_ms / 1000.0
-        tick = time.perf_counter()
+        """One cycle per cycle_ms; an episode's end takes its own tick (terminal states), the
+        next episode starts at the tick after. cycle_ms is read while waiting: a new value
+        (parameter) applies to the tick under way."""
+        tick = time.perf_counter()  # start of the tick under way
         while not self.finished():
             self.lateness_ms.append(1000.0 * (time.perf_counter() - tick))
             self.begin_cycle()
-            tick += period
-            self.collect(tick)
-            now = time.perf_counter()
-            if now < tick:  # all decisions in early (or none due): idle until the tick
-                self.wait_idle(tick)
-            self.step()
+            tick = self.wait_tick(tick)
+            ended = len(self.durations)
+            self.step()  # at the tick: the next states, or the terminal ones, go out now
+            if len(self.durations) > ended and not self.finished():
+                tick = self.wait_tick(tick)  # the terminal states' tick
 
-    def wait_idle(self, deadline: float) -> None:
-        t0 = now = time.perf_counter()
-        while now < deadline and not self.stop:
-            self.wait.spin_once(deadline - now)
+    def wait_tick(self, start: float) -> float:
+        """Dispatch decisions and requests until the tick that began at `start` is over; the
+        start of the next one."""
+        t0 = time.perf_counter()
+        while not self.stop:
+            deadline = start + self.sim.cfg.cycle_ms / 1000.0
             now = time.perf_counter()
-        self.t_wait += now - t0
+            if now >= deadline:
+                break
+            self.wait.spin_once(deadline - now)
+        self.t_wait += time.perf_counter() - t0
+        return start + self.sim.cfg.cycle_ms / 1000.0
 
     def summary(self, cycles: int, wall: float) -> dict:
         sim = self.sim

@@ -12,11 +12,12 @@ import array
 import json
 import signal
 import sys
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
 from keepaway_sim import KeepawayGame, TaskConfig
+from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
 
 CYCLES_PER_HOUR = 36_000
 
@@ -56,64 +57,94 @@ class SimConfig:
     """print one JSON line per episode and a JSON summary at the end"""
 
 
-def parse_args(argv: list[str] | None) -> SimConfig:
-    """Parse the command line (ROS arguments removed first); exits 2 with a message if bad."""
+NODE = "keepaway_simulator"
+# Ranges and what may change while the node runs; every other field is read-only.
+RULES = {
+    "region_size_m": Rule(lo=8.0, hi=1000.0),
+    "mode": Rule(choices=("lockstep", "realtime")),
+    "seed": Rule(lo=0),
+    "episodes": Rule(lo=0),
+    "hours": Rule(lo=0.0, hi=1e6),
+    "decision_timeout_s": Rule(lo=0.0, hi=3600.0, changeable=True),
+    "absent_timeout_s": Rule(lo=0.0, hi=3600.0, changeable=True),
+    "cycle_ms": Rule(lo=1.0, hi=60_000.0, changeable=True),
+    "field_every": Rule(lo=0, hi=1_000_000, changeable=True),
+    "wait_keepers_s": Rule(lo=0.0, hi=1e6),
+    "min_subscribers": Rule(lo=0, hi=1000),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line flags: shorthands for the node's ROS parameters of the same names."""
     d = SimConfig()
-    p = argparse.ArgumentParser(prog="simulator", description=__doc__.splitlines()[0])
-    p.add_argument("--task", default=d.task, help="task NvM (default %(default)s)")
-    p.add_argument("--region-size", type=float, default=d.region_size_m, dest="region_size_m",
-                   help="region side in metres (default %(default)s)")
-    p.add_argument("--seed", type=int, default=d.seed)
-    p.add_argument("--mode", choices=("lockstep", "realtime"), default=d.mode)
-    p.add_argument("--episodes", type=int, default=d.episodes, help="stop after N episodes")
-    p.add_argument("--hours", type=float, default=d.hours, help="stop after H simulated hours")
-    p.add_argument("--noise", action=argparse.BooleanOptionalAction, default=d.noise)
-    p.add_argument("--decision-timeout", type=float, default=d.decision_timeout_s,
-                   dest="decision_timeout_s", help="lockstep wait per decision, s")
-    p.add_argument("--absent-timeout", type=float, default=d.absent_timeout_s,
-                   dest="absent_timeout_s", help="lockstep wait for a keeper that missed one, s")
-    p.add_argument("--cycle-ms", type=float, default=d.cycle_ms, help="realtime cycle, ms")
-    p.add_argument("--field-every", type=int, default=d.field_every,
-                   help="field markers every N cycles (0: off)")
-    p.add_argument("--wait-keepers", type=float, default=d.wait_keepers_s, dest="wait_keepers_s",
-                   help="wait up to S seconds for the keepers at start")
-    p.add_argument("--min-subscribers", type=int, default=d.min_subscribers,
-                   help="subscribers per state topic before starting (default %(default)s)")
-    p.add_argument("--json", action="store_true", help="JSON lines on stdout")
+    p = argparse.ArgumentParser(
+        prog="simulator", description=__doc__.splitlines()[0],
+        epilog="Every flag sets the ROS parameter named in brackets; --ros-args -p NAME:=VALUE "
+               "and --params-file FILE set them too (an explicit flag wins).")
+    p.add_argument("--task", help=f"task NvM [task] (default {d.task})")
+    p.add_argument("--region-size", type=float, dest="region_size_m",
+                   help=f"region side in metres [region_size_m] (default {d.region_size_m})")
+    p.add_argument("--seed", type=int, help=f"[seed] (default {d.seed})")
+    p.add_argument("--mode", choices=("lockstep", "realtime"), help=f"[mode] (default {d.mode})")
+    p.add_argument("--episodes", type=int, help="stop after N episodes [episodes]")
+    p.add_argument("--hours", type=float, help="stop after H simulated hours [hours]")
+    p.add_argument("--noise", action=argparse.BooleanOptionalAction, help="[noise] (default on)")
+    p.add_argument("--decision-timeout", type=float, dest="decision_timeout_s",
+                   help=f"lockstep wait per decision, s [decision_timeout_s] "
+                        f"(default {d.decision_timeout_s})")
+    p.add_argument("--absent-timeout", type=float, dest="absent_timeout_s",
+                   help=f"lockstep wait for a keeper that missed one, s [absent_timeout_s] "
+                        f"(default {d.absent_timeout_s})")
+    p.add_argument("--cycle-ms", type=float, help=f"realtime cycle, ms [cycle_ms] "
+                                                  f"(default {d.cycle_ms})")
+    p.add_argument("--field-every", type=int,
+                   help=f"field markers every N cycles, 0: off [field_every] "
+                        f"(default {d.field_every})")
+    p.add_argument("--wait-keepers", type=float, dest="wait_keepers_s",
+                   help=f"wait up to S seconds for the keepers at start [wait_keepers_s] "
+                        f"(default {d.wait_keepers_s})")
+    p.add_argument("--min-subscribers", type=int,
+                   help=f"subscribers per state topic before starting [min_subscribers] "
+                        f"(default {d.min_subscribers})")
+    p.add_argument("--json", action="store_true",
+                   help="JSON lines on stdout [json]")
+    return p
+
+
+def parse_flags(argv: list[str] | None) -> dict:
+    """The flags given (ROS arguments removed first); exits 2 with a message if bad."""
     from rclpy.utilities import remove_ros_args
-    args = p.parse_args(remove_ros_args(sys.argv[1:] if argv is None else argv))
-    cfg = SimConfig(**vars(args))
+    return explicit_flags(build_parser(), remove_ros_args(sys.argv[1:] if argv is None else argv))
+
+
+def check_config(cfg: SimConfig) -> None:
+    """ValueError for settings that cannot be used together."""
     try:
         TaskConfig.from_name(cfg.task, cfg.region_size_m)
     except ValueError as e:
-        p.error(str(e))
-    for name in ("episodes", "hours", "decision_timeout_s", "absent_timeout_s", "field_every",
-                 "wait_keepers_s", "min_subscribers"):
-        if getattr(cfg, name) < 0:
-            p.error(f"{name} must be >= 0, got {getattr(cfg, name)}")
-    if cfg.cycle_ms <= 0:
-        p.error(f"cycle-ms must be > 0, got {cfg.cycle_ms}")
-    return cfg
+        raise ValueError(f"task {cfg.task!r}, region_size_m {cfg.region_size_m}: {e}") from None
 
 
 class SimulatorNode:
     """Wires the simulator's publishers and decision subscriptions around one KeepawayGame."""
 
-    def __init__(self, cfg: SimConfig):
+    def __init__(self, node, params):
+        """node: the rclpy node; params: its NodeParams (the config in use: params.config)."""
         from keepaway_msgs.msg import AgentState, Decision, EpisodeSummary
-        from rclpy.node import Node
         from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import MarkerArray
 
         from keepaway_sim.ros import topics as T
         from keepaway_sim.ros.field_markers import FieldMarkers
 
-        self.cfg = cfg
+        self.params = params
+        self.cfg = cfg = params.config
         self.task = TaskConfig.from_name(cfg.task, cfg.region_size_m)
         self.game = KeepawayGame(self.task, seed=cfg.seed, noise=cfg.noise)
-        self.node = node = Node("keepaway_simulator")
-        for name, value in asdict(cfg).items():
-            node.declare_parameter(name, value)
+        self.node = node
+        for name in ("decision_timeout_s", "absent_timeout_s", "field_every"):
+            params.handle(name, self.reconfigure)  # read from self.cfg every cycle
+        params.handle("cycle_ms", self.reconfigure, validate=self.check_cycle_ms)
         n = self.task.n_keepers
         self.agents = [T.agent_name(k) for k in range(n)]
         self.state_pubs = [node.create_publisher(AgentState, T.state_topic(a), T.STREAM_QOS)
@@ -141,6 +172,19 @@ class SimulatorNode:
         self.received = [0] * n
         self.stale = 0
 
+    def reconfigure(self, cfg: SimConfig) -> None:
+        """A changed parameter: the loop reads self.cfg every cycle."""
+        self.cfg = cfg
+        self.node.get_logger().info(f"parameters now: cycle_ms {cfg.cycle_ms}, "
+                                    f"decision_timeout_s {cfg.decision_timeout_s}, "
+                                    f"absent_timeout_s {cfg.absent_timeout_s}, "
+                                    f"field_every {cfg.field_every}")
+
+    def check_cycle_ms(self, cfg: SimConfig) -> None:
+        if cfg.mode != "realtime":
+            raise ValueError("cycle_ms paces realtime mode only; this simulator runs "
+                             f"{cfg.mode} (mode is read-only)")
+
     def on_decision(self, k: int, msg) -> None:
         """Accept a due keeper's decision for the current cycle; count anything else as stale."""
         g = self.game
@@ -166,8 +210,9 @@ class SimulatorNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, run the game until its stop condition or a signal, print a summary."""
-    cfg = parse_args(argv)
+    flags = parse_flags(argv)
     import rclpy
+    from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
     from keepaway_sim.ros.sim_loop import SimLoop
@@ -177,7 +222,14 @@ def main(argv: list[str] | None = None) -> int:
     use_fast_dds_profile()
     rclpy.init(args=sys.argv if argv is None else ["simulator", *argv],
                signal_handler_options=SignalHandlerOptions.NO)
-    sim = SimulatorNode(cfg)
+    try:
+        node, params = declare_config(Node, lambda _cfg: NODE, SimConfig, RULES, flags,
+                                      check_config)
+    except ConfigError as e:
+        rclpy.try_shutdown()
+        fail("simulator", e)
+    cfg = params.config
+    sim = SimulatorNode(node, params)
     loop = SimLoop(sim)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, loop.request_stop)

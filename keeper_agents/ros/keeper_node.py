@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import array
 import copy
+import json
 import math
 import os
 import signal
@@ -20,6 +21,8 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+
+from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
 
 
 @dataclass(frozen=True)
@@ -53,31 +56,61 @@ class KeeperConfig:
     the Experience topic needs one fewer"""
 
 
-def parse_args(argv: list[str] | None) -> KeeperConfig:
-    """Parse the command line (ROS arguments removed first); exits 2 with a message if bad."""
+# Ranges and what may change while the keeper runs; every other field is read-only.
+RULES = {
+    "region_size_m": Rule(lo=8.0, hi=1000.0),
+    "representation": Rule(changeable=True, note="a change swaps in a fresh one"),
+    "params": Rule(changeable=True, note="a change swaps in a fresh representation"),
+    "seed": Rule(lo=0),
+    "checkpoint_out": Rule(changeable=True),
+    "save_on_exit": Rule(changeable=True),
+    "learn": Rule(changeable=True),
+    "min_subscribers": Rule(lo=1, hi=1000),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line flags: shorthands for the node's ROS parameters of the same names."""
     d = KeeperConfig()
-    p = argparse.ArgumentParser(prog="keeper", description=__doc__.splitlines()[0])
-    p.add_argument("--agent", default=d.agent, help="keeper_<k> (default %(default)s)")
-    p.add_argument("--task", default=d.task)
-    p.add_argument("--region-size", type=float, default=d.region_size_m, dest="region_size_m")
-    p.add_argument("--representation", "-r", default=d.representation)
-    p.add_argument("--params", default=d.params, help="JSON object of parameters")
-    p.add_argument("--seed", type=int, default=d.seed)
-    p.add_argument("--policy", default=d.policy, help="benchmark policy instead of learning")
-    p.add_argument("--checkpoint", default=d.checkpoint, help="start from this checkpoint")
-    p.add_argument("--checkpoint-out", default=d.checkpoint_out, help="default save path")
-    p.add_argument("--save-on-exit", action=argparse.BooleanOptionalAction, default=True)
-    p.add_argument("--learn", action=argparse.BooleanOptionalAction, default=True)
-    p.add_argument("--min-subscribers", type=int, default=d.min_subscribers,
-                   help="readers of its decisions before joining (with a recorder: 2)")
+    p = argparse.ArgumentParser(
+        prog="keeper", description=__doc__.splitlines()[0],
+        epilog="Every flag sets the ROS parameter named in brackets; --ros-args -p NAME:=VALUE "
+               "and --params-file FILE set them too (an explicit flag wins).")
+    p.add_argument("--agent", help=f"keeper_<k>, also the node's name [agent] "
+                                   f"(default {d.agent})")
+    p.add_argument("--task", help=f"[task] (default {d.task})")
+    p.add_argument("--region-size", type=float, dest="region_size_m",
+                   help=f"[region_size_m] (default {d.region_size_m})")
+    p.add_argument("--representation", "-r", help=f"[representation] "
+                                                   f"(default {d.representation})")
+    p.add_argument("--params", help="JSON object of parameters [params]")
+    p.add_argument("--seed", type=int, help=f"[seed] (default {d.seed})")
+    p.add_argument("--policy", help="benchmark policy instead of learning [policy]")
+    p.add_argument("--checkpoint", help="start from this checkpoint [checkpoint]")
+    p.add_argument("--checkpoint-out", help="default save path [checkpoint_out]")
+    p.add_argument("--save-on-exit", action=argparse.BooleanOptionalAction,
+                   help="[save_on_exit] (default on)")
+    p.add_argument("--learn", action=argparse.BooleanOptionalAction, help="[learn] (default on)")
+    p.add_argument("--min-subscribers", type=int,
+                   help="readers of its decisions before joining (with a recorder: 2) "
+                        f"[min_subscribers] (default {d.min_subscribers})")
+    return p
+
+
+def parse_flags(argv: list[str] | None) -> dict:
+    """The flags given (ROS arguments removed first); exits 2 with a message if bad."""
     from rclpy.utilities import remove_ros_args
-    args = p.parse_args(remove_ros_args(sys.argv[1:] if argv is None else argv))
-    cfg = KeeperConfig(**vars(args))
-    try:
-        build_actor_parts(cfg)
-    except (ValueError, OSError) as e:
-        p.error(str(e))
-    return cfg
+    return explicit_flags(build_parser(), remove_ros_args(sys.argv[1:] if argv is None else argv))
+
+
+def check_config(cfg: KeeperConfig) -> None:
+    """ValueError for settings that cannot be used (cheap: no representation is built)."""
+    from keepaway_sim import TaskConfig
+    from keepaway_sim.ros.topics import keeper_index
+    task = TaskConfig.from_name(cfg.task, cfg.region_size_m)
+    if keeper_index(cfg.agent) >= task.n_keepers:
+        raise ValueError(f"{cfg.agent} does not exist in {task.name} "
+                         f"(keepers 0..{task.n_keepers - 1})")
 
 
 def build_actor_parts(cfg: KeeperConfig):
@@ -127,27 +160,30 @@ def warm_up_representation(rep, task) -> None:
 class KeeperNode:
     """Wires one keeper's subscription, publishers, services and the swap guard condition."""
 
-    def __init__(self, cfg: KeeperConfig, parts):
-        """parts: build_actor_parts(cfg), (task, index, seed, representation or policy)."""
+    def __init__(self, node, params, parts):
+        """node: the rclpy node; params: its NodeParams (the config in use: params.config);
+        parts: build_actor_parts(config), (task, index, seed, representation or policy)."""
         from keepaway_msgs.msg import AgentState, Decision, Experience
         from keepaway_msgs.srv import SaveCheckpoint, SwapRepresentation
-        from rclpy.node import Node
 
         from keepaway_sim.ros import topics as T
         from keeper_agents.ros.actors import LearningActor, PolicyActor
 
-        self.cfg = cfg
+        self.params = params
+        self.cfg = cfg = params.config
         self.task, self.index, self.seed, made = parts
         if cfg.policy:
             self.actor = PolicyActor(made, self.on_experience)
         else:
             self.actor = LearningActor(made, cfg.learn, self.on_experience)
             made.explore = cfg.learn
-        self.node = node = Node(cfg.agent)
+        self.node = node
         self.log = node.get_logger()
-        node.declare_parameter("agent", cfg.agent)
-        node.declare_parameter("representation", self.actor.name)
-        node.add_on_set_parameters_callback(self.on_set_parameters)
+        params.handle("representation", self.on_representation_set, self.check_swap)
+        params.handle("params", self.on_representation_set, self.check_swap)
+        params.handle("learn", self.on_learn_set, self.check_learn)
+        for name in ("checkpoint_out", "save_on_exit"):  # read from self.cfg when used
+            params.handle(name, self.reconfigure)
         a = cfg.agent
         self.state_sub = None  # created by join(): the simulator starts once it exists
         self.state_args = (AgentState, T.state_topic(a), self.on_state, T.READER_QOS)
@@ -170,6 +206,9 @@ class KeeperNode:
         self.decisions = self.states = self.swaps = 0
         self.t_decide = self.t_publish = 0.0
         self.pending = None  # (header or None, plan, thread result)
+        # the representation's parameters in use (JSON object as given; reported on swaps)
+        self.acting_params = json.loads(cfg.params) if cfg.params.strip() and not (
+            cfg.policy or cfg.checkpoint) else {}
         self.pending_exp = None
 
     # ---- hot path ---------------------------------------------------------------------------
@@ -293,11 +332,25 @@ class KeeperNode:
             self.reply(header, False, f"rejected: {e}")
             return
         self.swaps += 1
-        self.node.set_parameters([rclpy_parameter("representation", new.name)])
+        self.report_representation(plan)
         self.reply(header, True, f"swapped {old.name} -> {new.name} ({plan.method}) after "
                                  f"{self.decisions} decisions")
 
+    def report_representation(self, plan=None) -> None:
+        """The parameters say what the keeper acts with: after a swap, or a failed one."""
+        name = self.actor.name
+        if plan is not None:
+            parameters = plan.params
+        else:  # a failed swap: what it still acts with
+            parameters = self.acting_params
+        self.acting_params = parameters
+        self.params.report(representation=name,
+                           params=json.dumps(parameters, sort_keys=True) if parameters else "")
+        self.cfg = self.params.config
+
     def reply(self, header, success: bool, message: str) -> None:
+        if header is None and not success:  # a parameter's swap failed: say what acts
+            self.report_representation()
         if success:
             self.log.info(message)
         else:
@@ -306,20 +359,37 @@ class KeeperNode:
             response = self.swap_types.Response(success=success, message=message)
             self.swap_srv.send_response(response, header)
 
-    def on_set_parameters(self, params):
-        """`representation` set: a fresh swap (answered in the log); others are read-only."""
-        from rcl_interfaces.msg import SetParametersResult
-        for p in params:
-            if p.name == "representation":
-                if p.value == self.actor.name:
-                    continue
-                try:
-                    self.start_swap(str(p.value), "", "fresh", "", None)
-                except Exception as e:  # noqa: BLE001 - becomes the parameter's rejection
-                    return SetParametersResult(successful=False, reason=str(e))
-            elif p.name == "agent":
-                return SetParametersResult(successful=False, reason="agent is read-only")
-        return SetParametersResult(successful=True)
+    # ---- parameters -------------------------------------------------------------------------
+    def check_swap(self, cfg: KeeperConfig) -> None:
+        """A change of representation/params: ValueError if no fresh swap can start."""
+        if self.actor.representation is None:
+            raise ValueError(f"{cfg.agent} acts with the policy {self.actor.name!r}; "
+                             "nothing to swap")
+        if self.pending is not None:
+            raise ValueError("a swap is already being prepared")
+        from keeper_agents.ros import swap as S
+        S.check_request(cfg.representation, cfg.params, S.FRESH, "")
+
+    def on_representation_set(self, cfg: KeeperConfig) -> None:
+        """Accepted: prepare the fresh representation (the parameters say the target; a failed
+        preparation sets them back to what still acts)."""
+        self.cfg = cfg
+        self.start_swap(cfg.representation, cfg.params, "fresh", "", None)
+
+    def check_learn(self, cfg: KeeperConfig) -> None:
+        if self.actor.representation is None:
+            raise ValueError(f"{cfg.agent} acts with the policy {self.actor.name!r}, which "
+                             "never learns")
+
+    def on_learn_set(self, cfg: KeeperConfig) -> None:
+        """Learning on or off (off: greedy, no exploration), from the next decision on."""
+        self.cfg = cfg
+        self.actor.keeper.learning = cfg.learn
+        self.actor.representation.explore = cfg.learn
+        self.log.info(f"learning {'on' if cfg.learn else 'off (greedy)'}")
+
+    def reconfigure(self, cfg: KeeperConfig) -> None:
+        self.cfg = cfg
 
     # ---- checkpoints ------------------------------------------------------------------------
     def checkpoint_path(self, path: str = "") -> str:
@@ -342,15 +412,11 @@ class KeeperNode:
         return str(rep.save(self.checkpoint_path(path)))
 
 
-def rclpy_parameter(name: str, value):
-    from rclpy.parameter import Parameter
-    return Parameter(name, value=value)
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the keeper until SIGINT/SIGTERM, then save its checkpoint."""
-    cfg = parse_args(argv)
+    flags = parse_flags(argv)
     import rclpy
+    from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
     from keepaway_sim.ros.topics import use_fast_dds_profile
@@ -359,9 +425,20 @@ def main(argv: list[str] | None = None) -> int:
     use_fast_dds_profile()
     rclpy.init(args=sys.argv if argv is None else ["keeper", *argv],
                signal_handler_options=SignalHandlerOptions.NO)
-    parts = build_actor_parts(cfg)
+    try:
+        node, params = declare_config(Node, lambda c: c.agent, KeeperConfig, RULES, flags,
+                                      check_config)
+        try:
+            parts = build_actor_parts(params.config)
+        except (ValueError, OSError) as e:
+            node.destroy_node()
+            raise ConfigError(str(e).splitlines()[0]) from None
+    except ConfigError as e:
+        rclpy.try_shutdown()
+        fail("keeper", e)
+    cfg = params.config
     warm_up(cfg, parts[0], parts[3])
-    keeper = KeeperNode(cfg, parts)
+    keeper = KeeperNode(node, params, parts)
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
@@ -374,7 +451,7 @@ def main(argv: list[str] | None = None) -> int:
             loop.spin_once(0.1)
         keeper.log.info(keeper.stats())
         keeper.flush(10.0)
-        if cfg.save_on_exit and keeper.actor.representation is not None:
+        if keeper.cfg.save_on_exit and keeper.actor.representation is not None:
             keeper.log.info(f"saved {keeper.save()}")
     finally:
         loop.close()

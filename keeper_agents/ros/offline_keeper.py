@@ -22,6 +22,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from keepaway_sim.ros.node_params import (
+    STRS, ConfigError, Rule, declare_config, explicit_flags, fail,
+)
 from transfer_tools.offline_run import TransferSpec
 from transfer_tools.ros.replay_node import END_TOPIC, strip_ros_args
 
@@ -44,35 +47,64 @@ class OfflineConfig(TransferSpec):
     """after the end marker, wait this long for tuples it counts that did not arrive yet"""
 
 
-def parse_args(argv: list[str] | None) -> OfflineConfig:
-    """Parse and check the command line (ROS arguments removed first); exits 2 if bad."""
+# Ranges and what may change while collecting; every other field is read-only.
+RULES = {
+    "region_size_m": Rule(lo=0.0, hi=1000.0),
+    "seed": Rule(lo=0),
+    "last": Rule(lo=0, none=0, note="0: all"),
+    "idle_timeout_s": Rule(lo=0.0, hi=1e6, changeable=True),
+    "end_grace_s": Rule(lo=0.0, hi=1e6, changeable=True),
+}
+KINDS = {"agents": STRS}  # never empty, so a string array (ROS has no typed empty array)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line flags: shorthands for the node's ROS parameters of the same names."""
     from transfer_tools.cli.common import episode_range, json_dict
     d = OfflineConfig()
-    p = argparse.ArgumentParser(prog="offline_keeper", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(
+        prog="offline_keeper", description=__doc__.splitlines()[0],
+        epilog="Every flag sets the ROS parameter named in brackets; --ros-args -p NAME:=VALUE "
+               "and --params-file FILE set them too (an explicit flag wins).")
     p.add_argument("--agent", action="append", dest="agents", help="keeper_<k>, repeatable "
-                   "(default keeper_0)")
-    p.add_argument("--method", default=d.method, help="transfer method (default %(default)s)")
-    p.add_argument("--target", default=d.target, help="target representation")
-    p.add_argument("--target-params", type=json_dict, default={}, help="JSON object")
-    p.add_argument("--target-task", default="", help="target task (default: experience's)")
-    p.add_argument("--region-size", type=float, default=0.0, dest="region_size_m")
-    p.add_argument("--params", type=json_dict, default={}, help="method parameters, JSON")
-    p.add_argument("--mapping", default="", help="inter-task mapping (task methods)")
-    p.add_argument("--source", default="", help="source checkpoint or representation name")
-    p.add_argument("--episodes", type=episode_range, metavar="A:B", help="episode range")
-    p.add_argument("--last", type=int, help="only the last N tuples")
-    p.add_argument("--seed", type=int, default=0, help="seed of the target")
-    p.add_argument("--out", default="", help="checkpoint to write (.npz)")
-    p.add_argument("--idle-timeout", type=float, default=0.0, dest="idle_timeout_s",
-                   metavar="S", help="train after S s without a tuple (0: off)")
-    p.add_argument("--end-grace", type=float, default=d.end_grace_s, dest="end_grace_s",
-                   metavar="S", help="wait for counted tuples after the end marker")
-    args = p.parse_args(strip_ros_args(sys.argv[1:] if argv is None else argv))
-    cfg = OfflineConfig(**{**vars(args), "agents": tuple(args.agents or d.agents)})
+                   "(default keeper_0) [agents]")
+    p.add_argument("--method", help=f"transfer method [method] (default {d.method})")
+    p.add_argument("--target", help=f"target representation [target] (default {d.target})")
+    p.add_argument("--target-params", type=json_dict, help="JSON object [target_params]")
+    p.add_argument("--target-task", help="target task (default: experience's) [target_task]")
+    p.add_argument("--region-size", type=float, dest="region_size_m", help="[region_size_m]")
+    p.add_argument("--params", type=json_dict, help="method parameters, JSON [params]")
+    p.add_argument("--mapping", help="inter-task mapping (task methods) [mapping]")
+    p.add_argument("--source", help="source checkpoint or representation name [source]")
+    p.add_argument("--episodes", type=episode_range, metavar="A:B",
+                   help="episode range [episodes]")
+    p.add_argument("--last", type=int, help="only the last N tuples [last]")
+    p.add_argument("--seed", type=int, help="seed of the target [seed] (default 0)")
+    p.add_argument("--out", help="checkpoint to write (.npz) [out]")
+    p.add_argument("--idle-timeout", type=float, dest="idle_timeout_s", metavar="S",
+                   help="train after S s without a tuple, 0: off [idle_timeout_s]")
+    p.add_argument("--end-grace", type=float, dest="end_grace_s", metavar="S",
+                   help=f"wait for counted tuples after the end marker [end_grace_s] "
+                        f"(default {d.end_grace_s})")
+    return p
+
+
+def parse_flags(argv: list[str] | None) -> dict:
+    """The flags given (ROS arguments removed first); exits 2 if one is malformed."""
+    flags = explicit_flags(build_parser(),
+                           strip_ros_args(sys.argv[1:] if argv is None else argv))
+    if "agents" in flags:
+        flags["agents"] = tuple(flags["agents"])
+    return flags
+
+
+def parse_args(argv: list[str] | None) -> OfflineConfig:
+    """The config of the flags alone (no ROS parameters), checked; exits 2 if bad."""
+    cfg = OfflineConfig(**parse_flags(argv))
     try:
         check_config(cfg)
     except (ValueError, OSError) as e:
-        p.error(str(e).splitlines()[0])
+        build_parser().error(str(e).splitlines()[0])
     return cfg
 
 
@@ -83,6 +115,8 @@ def check_config(cfg: OfflineConfig) -> None:
     from keepaway_sim.ros.topics import keeper_index
     from transfer_tools.methods import get_method
 
+    if not cfg.agents:
+        raise ValueError("agents must name at least one keeper_<k>")
     for agent in cfg.agents:
         keeper_index(agent)
     method = get_method(cfg.method)
@@ -95,6 +129,10 @@ def check_config(cfg: OfflineConfig) -> None:
         raise ValueError(f"--last must be >= 1, got {cfg.last}")
     if cfg.idle_timeout_s < 0 or cfg.end_grace_s < 0:
         raise ValueError("--idle-timeout and --end-grace must be >= 0")
+
+
+def node_name(cfg: OfflineConfig) -> str:
+    return f"offline_{cfg.agents[0]}" if cfg.agents else "offline_keeper"
 
 
 def select_tuples(messages: list, cfg: OfflineConfig) -> list:
@@ -136,17 +174,20 @@ def missing_tuples(expected: dict[str, int], received: dict[str, int]) -> dict[s
 class OfflineKeeperNode:
     """Wires the experience subscriptions, the end-marker subscription and the train service."""
 
-    def __init__(self, cfg: OfflineConfig, say):
+    def __init__(self, node, params, say):
+        """node: the rclpy node; params: its NodeParams (the config in use: params.config)."""
         from keepaway_msgs.msg import Experience
-        from rclpy.node import Node
         from rclpy.qos import DurabilityPolicy, QoSProfile
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
 
         from keepaway_sim.ros import topics as T
 
-        self.cfg, self.say = cfg, say
-        self.node = node = Node(f"offline_{cfg.agents[0]}")
+        self.cfg = cfg = params.config
+        self.say = say
+        self.node = node
+        for name in ("idle_timeout_s", "end_grace_s"):
+            params.handle(name, self.reconfigure)
         self.topics = [T.experience_topic(a) for a in cfg.agents]
         self.subs = [node.create_subscription(Experience, t, lambda m, t=t: self.on_tuple(t, m),
                                               T.READER_QOS) for t in self.topics]
@@ -161,6 +202,10 @@ class OfflineKeeperNode:
         self.expected: dict[str, int] | None = None  # counts of the end marker
         self.end_at = 0.0
         self.done: tuple[bool, str] | None = None  # (success, message) once trained
+
+    def reconfigure(self, cfg: OfflineConfig) -> None:
+        self.cfg = cfg
+        self.say(f"idle timeout {cfg.idle_timeout_s:g} s, end grace {cfg.end_grace_s:g} s")
 
     def on_tuple(self, topic: str, msg) -> None:
         self.tuples.append(msg)
@@ -218,13 +263,14 @@ class OfflineKeeperNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: collect until the end, train, write the checkpoint; 1 if training failed."""
-    cfg = parse_args(argv)
+    flags = parse_flags(argv)
 
     def say(text: str) -> None:
         print(f"offline_keeper: {text}", file=sys.stderr if text.startswith(("warning", "error"))
               else sys.stdout, flush=True)
 
     import rclpy
+    from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
     from keepaway_sim.ros.topics import use_fast_dds_profile
@@ -233,7 +279,14 @@ def main(argv: list[str] | None = None) -> int:
     use_fast_dds_profile()
     rclpy.init(args=sys.argv if argv is None else ["offline_keeper", *argv],
                signal_handler_options=SignalHandlerOptions.NO)
-    keeper = OfflineKeeperNode(cfg, say)
+    try:
+        node, params = declare_config(Node, node_name, OfflineConfig, RULES, flags,
+                                      check_config, KINDS)
+    except ConfigError as e:
+        rclpy.try_shutdown()
+        fail("offline_keeper", e)
+    cfg = params.config
+    keeper = OfflineKeeperNode(node, params, say)
     loop = WaitLoop(keeper.node, [*keeper.subs, keeper.end_sub])
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):

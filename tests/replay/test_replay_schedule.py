@@ -7,8 +7,8 @@ import pytest
 
 from transfer_tools.bag import BagError, BagReader, BagWriter
 from transfer_tools.replay_schedule import (
-    CYCLE_NS, Pacer, ReplayOptions, ReplayProgress, clock_time_ns, episode_at, episode_spans,
-    plan_replay, schedule,
+    CYCLE_NS, EpisodeSpan, Pacer, ReplayOptions, ReplayProgress, clock_time_ns, episode_at,
+    episode_spans, plan_replay, schedule,
 )
 
 CLOCK, EPISODES, DECISION = "/clock", "/keepaway/episodes", "/keepaway/keeper_0/decision"
@@ -108,7 +108,12 @@ def test_episode_spans_from_the_summaries(game_bag):
     spans = episode_spans(BagReader(path))
     assert [(s.episode, s.start_ns, s.end_ns) for s in spans] == \
         [(0, 0, 3 * CYCLE_NS), (1, 3 * CYCLE_NS, 5 * CYCLE_NS)]
-    assert [episode_at(spans, c * CYCLE_NS) for c in (0, 1, 3, 4, 5, 6)] == [-1, 0, 0, 1, 1, 2]
+    # a span holds its start (the first state's time); where an end and the next start meet
+    # (bags stamped before the end cycle got its own time) the earlier episode has it
+    assert [episode_at(spans, c * CYCLE_NS) for c in (0, 1, 3, 4, 5, 6)] == [0, 0, 0, 1, 1, 2]
+    apart = [EpisodeSpan(0, 0, 3 * CYCLE_NS, 3, 1), EpisodeSpan(1, 4 * CYCLE_NS, 6 * CYCLE_NS,
+                                                                2, 1)]
+    assert [episode_at(apart, c * CYCLE_NS) for c in (3, 4, 6, 7)] == [0, 1, 1, 2]
 
 
 def test_episode_bounds_without_summaries_need_own_episode_fields(tmp_path):

@@ -16,12 +16,15 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
+
+
 @dataclass(frozen=True)
 class RecorderConfig:
     """What the recorder is run with."""
 
     output: str = ""
-    """bag file (.mcap); "" = bags/keepaway_<UTC time>.mcap"""
+    """bag file (.mcap); "" = bags/keepaway_<UTC time>.mcap (the parameter says which)"""
     topics: tuple[str, ...] = ()
     """exact topics to record; () = every /keepaway topic and /clock"""
     task: str = "3v2"
@@ -34,29 +37,50 @@ class RecorderConfig:
     """how often to look for new topics"""
 
 
-def parse_args(argv: list[str] | None) -> RecorderConfig:
-    """Parse the command line (ROS arguments removed first); exits 2 with a message if bad."""
+NODE = "keepaway_recorder"
+RULES = {
+    "chunk_size": Rule(lo=1, hi=2**31 - 1),
+    "compression": Rule(choices=("zstd", "none")),
+    "discover_every_s": Rule(lo=0.001, hi=3600.0, changeable=True),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line flags: shorthands for the node's ROS parameters of the same names."""
     d = RecorderConfig()
-    p = argparse.ArgumentParser(prog="recorder", description=__doc__.splitlines()[0])
-    p.add_argument("--output", "-o", default=d.output, help="bag path (.mcap)")
-    p.add_argument("--topics", nargs="*", default=list(d.topics),
-                   help="topics to record (default: /keepaway/* and /clock)")
-    p.add_argument("--task", default=d.task, help="task whose standard topics to expect")
-    p.add_argument("--chunk-size", type=int, default=d.chunk_size, help="bytes per chunk")
-    p.add_argument("--compression", choices=("zstd", "none"), default=d.compression)
-    p.add_argument("--discover-every", type=float, default=d.discover_every_s,
-                   dest="discover_every_s", help="seconds between topic discoveries")
+    p = argparse.ArgumentParser(
+        prog="recorder", description=__doc__.splitlines()[0],
+        epilog="Every flag sets the ROS parameter named in brackets; --ros-args -p NAME:=VALUE "
+               "and --params-file FILE set them too (an explicit flag wins).")
+    p.add_argument("--output", "-o", help="bag path (.mcap) [output]")
+    p.add_argument("--topics", nargs="*", help="topics to record (default: /keepaway/* and "
+                                                "/clock) [topics, space-separated]")
+    p.add_argument("--task", help=f"task whose standard topics to expect [task] "
+                                  f"(default {d.task})")
+    p.add_argument("--chunk-size", type=int, help=f"bytes per chunk [chunk_size] "
+                                                  f"(default {d.chunk_size})")
+    p.add_argument("--compression", choices=("zstd", "none"),
+                   help=f"[compression] (default {d.compression})")
+    p.add_argument("--discover-every", type=float, dest="discover_every_s",
+                   help=f"seconds between topic discoveries [discover_every_s] "
+                        f"(default {d.discover_every_s})")
+    return p
+
+
+def parse_flags(argv: list[str] | None) -> dict:
+    """The flags given (ROS arguments removed first); exits 2 with a message if bad."""
     from rclpy.utilities import remove_ros_args
-    args = p.parse_args(remove_ros_args(sys.argv[1:] if argv is None else argv))
-    cfg = RecorderConfig(**{**vars(args), "topics": tuple(args.topics)})
+    flags = explicit_flags(build_parser(),
+                           remove_ros_args(sys.argv[1:] if argv is None else argv))
+    if "topics" in flags:
+        flags["topics"] = tuple(flags["topics"])
+    return flags
+
+
+def check_config(cfg: RecorderConfig) -> None:
+    """ValueError for settings that cannot be used."""
     from keepaway_sim import TaskConfig
-    try:
-        TaskConfig.from_name(cfg.task)
-    except ValueError as e:
-        p.error(str(e))
-    if cfg.chunk_size <= 0 or cfg.discover_every_s <= 0:
-        p.error("chunk-size and discover-every must be > 0")
-    return cfg
+    TaskConfig.from_name(cfg.task)
 
 
 def standard_topics(task_name: str) -> dict[str, str]:
@@ -99,17 +123,23 @@ def offered_qos(node, topic: str) -> list:
 class RecorderNode:
     """Wires one raw subscription per recorded topic to a BagWriter."""
 
-    def __init__(self, cfg: RecorderConfig, writer):
-        from rclpy.node import Node
-        self.cfg = cfg
+    def __init__(self, node, params, writer):
+        """node: the rclpy node; params: its NodeParams (the config in use: params.config)."""
+        self.params = params
+        self.cfg = cfg = params.config
         self.writer = writer
-        self.node = Node("keepaway_recorder")
+        self.node = node
+        params.handle("discover_every_s", self.reconfigure)
         self.subs: dict[str, object] = {}
         self.types: dict[str, str] = {}
         self.counts: dict[str, int] = {}
         expected = standard_topics(cfg.task)
         wanted = cfg.topics or tuple(expected)
         self.new = [self.subscribe(t, expected[t]) for t in wanted if t in expected]
+
+    def reconfigure(self, cfg: RecorderConfig) -> None:
+        self.cfg = cfg
+        self.node.get_logger().info(f"looking for new topics every {cfg.discover_every_s} s")
 
     def selected(self, topic: str) -> bool:
         if self.cfg.topics:
@@ -159,13 +189,25 @@ def default_output() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: record until SIGINT/SIGTERM, then close the bag and list what it holds."""
-    cfg = parse_args(argv)
+    flags = parse_flags(argv)
     import rclpy
+    from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
+    from keepaway_sim.ros.topics import use_fast_dds_profile
     from keepaway_sim.ros.wait_loop import WaitLoop
     from transfer_tools.bag import BagError, BagWriter, WriterParams
 
+    use_fast_dds_profile()
+    rclpy.init(args=sys.argv if argv is None else ["recorder", *argv],
+               signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node, params = declare_config(Node, lambda _cfg: NODE, RecorderConfig, RULES, flags,
+                                      check_config, defaults={"output": default_output()})
+    except ConfigError as e:
+        rclpy.try_shutdown()
+        fail("recorder", e)
+    cfg = params.config
     path = Path(cfg.output or default_output())
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -173,13 +215,10 @@ def main(argv: list[str] | None = None) -> int:
                                               compression=cfg.compression))
     except (OSError, BagError) as e:
         print(f"recorder: error: {e}", file=sys.stderr)
+        node.destroy_node()
+        rclpy.try_shutdown()
         return 1
-    from keepaway_sim.ros.topics import use_fast_dds_profile
-
-    use_fast_dds_profile()
-    rclpy.init(args=sys.argv if argv is None else ["recorder", *argv],
-               signal_handler_options=SignalHandlerOptions.NO)
-    rec = RecorderNode(cfg, writer)
+    rec = RecorderNode(node, params, writer)
     loop = WaitLoop(rec.node, rec.new)
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
@@ -192,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
             if time.monotonic() >= next_look:
                 for sub in rec.discover():
                     loop.add_subscription(sub)
-                next_look = time.monotonic() + cfg.discover_every_s
+                next_look = time.monotonic() + rec.cfg.discover_every_s
         loop.take_all()
     finally:
         writer.close()

@@ -16,6 +16,8 @@ import sys
 import time
 from dataclasses import dataclass
 
+from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
+
 NODE = "keepaway_replay"
 END_TOPIC = f"/{NODE}/end"
 PAUSE_SERVICE = f"/{NODE}/pause"
@@ -30,7 +32,7 @@ class ReplayConfig:
     """What the replay is run with."""
 
     bag: str = ""
-    """the .mcap bag to replay"""
+    """the .mcap bag to replay (required)"""
     topics: tuple[str, ...] = ()
     """only these topics (/clock among them to keep simulated time); () = all"""
     rate: float = 1.0
@@ -62,34 +64,77 @@ def strip_ros_args(argv: list[str]) -> list[str]:
     return argv[:i] + argv[end:]
 
 
-def parse_args(argv: list[str] | None) -> ReplayConfig:
-    """Parse the command line (no ROS needed, so --help works anywhere); exits 2 if bad."""
+# Ranges and what may change while replaying; every other field is read-only.
+RULES = {
+    "rate": Rule(lo=1e-6, hi=1e6, changeable=True),
+    "fast": Rule(changeable=True, note="true: rate is ignored"),
+    "start_s": Rule(lo=0.0, hi=1e12, none=0.0, note="0: from the start"),
+    "end_s": Rule(lo=0.0, hi=1e12, none=0.0, note="0: to the end"),
+    "loop": Rule(changeable=True),
+    "wait_subscribers": Rule(lo=0, hi=1000),
+    "wait_timeout_s": Rule(lo=0.0, hi=1e6),
+    "progress_every_s": Rule(lo=0.0, hi=1e6, changeable=True),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line flags: shorthands for the node's ROS parameters of the same names."""
     from transfer_tools.cli.common import episode_range
-    p = argparse.ArgumentParser(prog="replay", description=__doc__.splitlines()[0])
-    p.add_argument("bag", help="bag file (.mcap)")
-    p.add_argument("--topics", nargs="+", default=[], metavar="TOPIC",
-                   help="only these topics (default: all, /clock included)")
+    p = argparse.ArgumentParser(
+        prog="replay", description=__doc__.splitlines()[0],
+        epilog="Every flag sets the ROS parameter named in brackets; --ros-args -p NAME:=VALUE "
+               "and --params-file FILE set them too (an explicit flag wins).")
+    p.add_argument("bag", nargs="?", help="bag file (.mcap) [bag]")
+    p.add_argument("--topics", nargs="+", metavar="TOPIC",
+                   help="only these topics (default: all, /clock included) [topics]")
     pace = p.add_mutually_exclusive_group()
-    pace.add_argument("--rate", type=float, default=1.0, help="times the recorded pace")
-    pace.add_argument("--fast", action="store_true", help="as fast as possible")
+    pace.add_argument("--rate", type=float, help="times the recorded pace [rate] (default 1)")
+    pace.add_argument("--fast", action="store_true", help="as fast as possible [fast]")
     p.add_argument("--start", type=float, dest="start_s", metavar="S",
-                   help="first simulated time, s")
-    p.add_argument("--end", type=float, dest="end_s", metavar="S", help="last simulated time, s")
+                   help="first simulated time, s [start_s]")
+    p.add_argument("--end", type=float, dest="end_s", metavar="S",
+                   help="last simulated time, s [end_s]")
     p.add_argument("--episodes", type=episode_range, metavar="A:B",
-                   help="episode range FIRST:LAST (inclusive)")
-    p.add_argument("--loop", action="store_true", help="replay again and again")
-    p.add_argument("--wait-subscribers", type=int, default=0, metavar="N",
-                   help="wait until each replayed topic has N subscribers")
-    p.add_argument("--wait-timeout", type=float, default=30.0, dest="wait_timeout_s",
-                   metavar="S", help="seconds to wait for them (default %(default)s)")
-    p.add_argument("--progress-every", type=float, default=2.0, dest="progress_every_s",
-                   metavar="S", help="seconds between progress lines (0: none)")
-    args = p.parse_args(strip_ros_args(sys.argv[1:] if argv is None else argv))
-    if not args.rate > 0:
-        p.error(f"--rate must be > 0, got {args.rate}")
-    if args.wait_subscribers < 0 or args.wait_timeout_s < 0 or args.progress_every_s < 0:
-        p.error("--wait-subscribers, --wait-timeout and --progress-every must be >= 0")
-    return ReplayConfig(**{**vars(args), "topics": tuple(args.topics)})
+                   help="episode range FIRST:LAST (inclusive) [episodes]")
+    p.add_argument("--loop", action="store_true", help="replay again and again [loop]")
+    p.add_argument("--wait-subscribers", type=int, metavar="N",
+                   help="wait until each replayed topic has N subscribers [wait_subscribers]")
+    p.add_argument("--wait-timeout", type=float, dest="wait_timeout_s", metavar="S",
+                   help="seconds to wait for them [wait_timeout_s] (default 30)")
+    p.add_argument("--progress-every", type=float, dest="progress_every_s", metavar="S",
+                   help="seconds between progress lines, 0: none [progress_every_s] (default 2)")
+    return p
+
+
+def parse_flags(argv: list[str] | None) -> dict:
+    """The flags given (no ROS needed, so --help works anywhere); exits 2 if bad."""
+    p = build_parser()
+    flags = explicit_flags(p, strip_ros_args(sys.argv[1:] if argv is None else argv))
+    if flags.get("bag") is None:
+        flags.pop("bag", None)
+    if "rate" in flags and not flags["rate"] > 0:
+        p.error(f"--rate must be > 0, got {flags['rate']}")
+    for name, flag in (("wait_subscribers", "--wait-subscribers"),
+                       ("wait_timeout_s", "--wait-timeout"),
+                       ("progress_every_s", "--progress-every")):
+        if flags.get(name, 0) < 0:
+            p.error(f"{flag} must be >= 0, got {flags[name]}")
+    if "topics" in flags:
+        flags["topics"] = tuple(flags["topics"])
+    return flags
+
+
+def parse_args(argv: list[str] | None) -> ReplayConfig:
+    """The config of the flags alone (no ROS parameters); exits 2 if bad."""
+    return ReplayConfig(**parse_flags(argv))
+
+
+def check_config(cfg: ReplayConfig) -> None:
+    """ValueError for settings that cannot be used."""
+    if not cfg.bag:
+        raise ValueError("no bag to replay: give BAG (or the parameter bag)")
+    if cfg.start_s is not None and cfg.end_s is not None and cfg.start_s > cfg.end_s:
+        raise ValueError(f"empty simulated time range {cfg.start_s}..{cfg.end_s}")
 
 
 def open_plan(cfg: ReplayConfig, warn):
@@ -136,8 +181,8 @@ def publisher_qos(metadata: dict[str, str]):
 class ReplayNode:
     """Wires one raw publisher per replayed topic, the end marker and the pause service."""
 
-    def __init__(self, plan, cfg: ReplayConfig):
-        from rclpy.node import Node
+    def __init__(self, plan, node, params):
+        """node: the rclpy node; params: its NodeParams (the config in use: params.config)."""
         from rclpy.qos import DurabilityPolicy, QoSProfile
         from std_msgs.msg import String
         from std_srvs.srv import SetBool
@@ -145,8 +190,12 @@ class ReplayNode:
         from transfer_tools.replay_schedule import Pacer
         from transfer_tools.ros.recorder_node import message_class
 
-        self.plan, self.cfg = plan, cfg
-        self.node = node = Node(NODE)
+        self.plan, self.cfg = plan, params.config
+        self.node = node
+        params.handle("rate", self.reconfigure)
+        params.handle("fast", self.reconfigure)
+        params.handle("loop", self.reconfigure)
+        params.handle("progress_every_s", self.reconfigure)
         info = plan.reader.topics
         self.pubs = {t: node.create_publisher(message_class(ty), t,
                                               publisher_qos(info[t].metadata))
@@ -155,8 +204,18 @@ class ReplayNode:
             String, END_TOPIC, QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         self.end_msg = String()
         self.pause_srv = node.create_service(SetBool, PAUSE_SERVICE, self.on_pause)
-        self.pacer = Pacer(None if cfg.fast else cfg.rate)
+        self.pacer = Pacer(None if self.cfg.fast else self.cfg.rate)
         self.sim_ns = 0
+
+    def reconfigure(self, cfg: ReplayConfig) -> None:
+        """A changed pace takes effect from the next message on; loop at the end of a pass."""
+        self.cfg = cfg
+        rate = None if cfg.fast else cfg.rate
+        if rate != self.pacer.rate:
+            self.pacer.rate = rate
+            self.pacer.restart()  # the next message anchors the new pace
+        pace = "as fast as possible" if rate is None else f"at {rate:g}x the recorded pace"
+        self.node.get_logger().info(f"now {pace}{', looping' if cfg.loop else ''}")
 
     def on_pause(self, request, response):
         """SetBool: data=true pauses, false resumes; saying where the replay is."""
@@ -271,22 +330,32 @@ def rclpy_seconds(seconds: float):
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: replay the bag; 0 at its end, 1 for a bad bag, 130 if interrupted."""
-    cfg = parse_args(argv)
+    flags = parse_flags(argv)
 
     def say(text: str) -> None:
         print(f"replay: {text}", file=sys.stderr if text.startswith(("warning", "error"))
               else sys.stdout, flush=True)
 
-    from transfer_tools.bag import BagError
-    try:
-        plan = open_plan(cfg, lambda text: say(f"warning: {text}"))
-    except (BagError, OSError) as e:
-        say(f"error: {str(e).splitlines()[0]}")
-        return 1
-    if not plan.topics:
-        say(f"error: {cfg.bag}: nothing to replay (no topic of an installed type selected)")
-        return 1
+    def plan_of(cfg: ReplayConfig):
+        from transfer_tools.bag import BagError
+        try:
+            plan = open_plan(cfg, lambda text: say(f"warning: {text}"))
+        except (BagError, OSError) as e:
+            say(f"error: {str(e).splitlines()[0]}")
+            return None
+        if not plan.topics:
+            say(f"error: {cfg.bag}: nothing to replay (no topic of an installed type selected)")
+            return None
+        return plan
+
+    argv_all = sys.argv[1:] if argv is None else list(argv)
+    plan = None
+    if "bag" in flags and "--ros-args" not in argv_all:  # bad bags fail before any ROS
+        plan = plan_of(ReplayConfig(**flags))
+        if plan is None:
+            return 1
     import rclpy
+    from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
     from keepaway_sim.ros.topics import use_fast_dds_profile
@@ -295,7 +364,20 @@ def main(argv: list[str] | None = None) -> int:
     use_fast_dds_profile()
     rclpy.init(args=sys.argv if argv is None else ["replay", *argv],
                signal_handler_options=SignalHandlerOptions.NO)
-    rn = ReplayNode(plan, cfg)
+    try:
+        node, params = declare_config(Node, lambda _cfg: NODE, ReplayConfig, RULES, flags,
+                                      check_config)
+    except ConfigError as e:
+        rclpy.try_shutdown()
+        fail("replay", e)
+    cfg = params.config
+    if plan is None or cfg != ReplayConfig(**flags):  # parameters chose what to replay
+        plan = plan_of(cfg)
+        if plan is None:
+            node.destroy_node()
+            rclpy.try_shutdown()
+            return 1
+    rn = ReplayNode(plan, node, params)
     loop = WaitLoop(rn.node)
     replay = Replay(rn, loop, say)
     for sig in (signal.SIGINT, signal.SIGTERM):

@@ -1,0 +1,37 @@
+# The simulator node: its ROS parameters with their defaults (written by
+# scripts/write_param_files.py).
+# Use: ros2 run keepaway simulator --ros-args --params-file $(ros2 pkg prefix
+# keepaway)/share/keepaway/config/simulator.yaml
+# An explicit command-line flag wins over a value from this file.
+/keepaway_simulator:
+  ros__parameters:
+    # NvM task name [read-only]
+    task: 3v2
+    # side of the square region (m) [read-only]
+    region_size_m: 20.0
+    # game seed: same seed, same episodes [read-only]
+    seed: 0
+    # lockstep or realtime [read-only]
+    mode: lockstep
+    # stop after this many episodes (0: no limit) [read-only]
+    episodes: 0
+    # stop after this many simulated hours (0: no limit) [read-only]
+    hours: 0.0
+    # simulator noise [read-only]
+    noise: true
+    # lockstep: longest wait for a due decision (then HoldBall, counted) [changeable at run time]
+    decision_timeout_s: 1.0
+    # lockstep: wait for a keeper that missed its previous decision (rejoin detection) [changeable
+    # at run time]
+    absent_timeout_s: 0.05
+    # realtime: wall time per cycle [changeable at run time]
+    cycle_ms: 100.0
+    # publish the field markers every so many cycles (0: never) [changeable at run time]
+    field_every: 10
+    # at start, wait up to this long for every keeper to be connected [read-only]
+    wait_keepers_s: 30.0
+    # readers each state topic must have before the run starts (keeper + recorder: 2); the other
+    # topics need one fewer [read-only]
+    min_subscribers: 1
+    # print one JSON line per episode and a JSON summary at the end [read-only]
+    json: false
