@@ -25,10 +25,12 @@ STATS = re.compile(r"(keeper_\d): (\d+) states, (\d+) decisions, decide (\d+) us
                    r"decision\+experience (\d+) us")
 
 
-def start(module: str, *args: str, log: Path, pipe: bool = False) -> subprocess.Popen:
+def start(module: str, *args: str, log: Path, pipe: bool = False,
+          env: dict | None = None) -> subprocess.Popen:
     with open(log, "wb") as f:
         return subprocess.Popen([sys.executable, "-m", module, *args], stderr=f,
-                                stdout=subprocess.PIPE if pipe else f, text=pipe or None)
+                                stdout=subprocess.PIPE if pipe else f, text=pipe or None,
+                                env=env)
 
 
 def stop(proc: subprocess.Popen) -> None:
@@ -41,19 +43,23 @@ def stop(proc: subprocess.Popen) -> None:
         proc.wait()
 
 
-def run(tmp: Path, sim_args: list[str], keeper_args: list[str], record: bool) -> dict:
-    """One simulator run against three keeper processes (and the recorder); its figures."""
+def run(tmp: Path, sim_args: list[str], keeper_args: list[str], record: bool,
+        code: str | None = None) -> dict:
+    """One simulator run against three keeper processes (and the recorder); its figures.
+    code: a source tree to run instead of this one (PYTHONPATH), e.g. the code before a change."""
     procs = []
+    env = None if code is None else {**os.environ, "PYTHONPATH": code}
+    bag = tmp / f"b{time.monotonic_ns()}.mcap"
     try:
         if record:
-            procs.append(start("transfer_tools.ros.recorder_node", "-o", str(tmp / "b.mcap"),
-                               log=tmp / "recorder.log"))
+            procs.append(start("transfer_tools.ros.recorder_node", "-o", str(bag),
+                               log=tmp / "recorder.log", env=env))
         for k in range(3):
             procs.append(start("keeper_agents.ros.keeper_node", "--agent", f"keeper_{k}",
                                "--no-save-on-exit", "--min-subscribers", "2" if record else "1",
-                               *keeper_args, log=tmp / f"keeper_{k}.log"))
+                               *keeper_args, log=tmp / f"keeper_{k}.log", env=env))
         sim = start("keepaway_sim.ros.simulator_node", "--json", "--min-subscribers",
-                    "2" if record else "1", *sim_args, log=tmp / "sim.log", pipe=True)
+                    "2" if record else "1", *sim_args, log=tmp / "sim.log", pipe=True, env=env)
         out, _ = sim.communicate(timeout=3600)
         end = json.loads(out.strip().splitlines()[-1])
     finally:
@@ -82,7 +88,12 @@ def main(argv=None) -> int:
     ap.add_argument("--realtime-minutes", type=float, default=2.0, help="0: skip realtime")
     ap.add_argument("--repeats", type=int, default=1,
                     help="alternate runs without and with the recorder; medians reported")
+    ap.add_argument("--baseline", metavar="DIR",
+                    help="only compare: lockstep + recorder runs of the source tree DIR (e.g. "
+                         "`git archive REV | tar -x -C DIR`) alternating with this tree's")
     args = ap.parse_args(argv)
+    if args.baseline:
+        return compare(args)
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 80))
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores, "
@@ -129,6 +140,35 @@ def main(argv=None) -> int:
                                                     if k not in ("cycles", "over_10ms"))
           + f"; cycles > 10 ms late: {lat.get('over_10ms')}; defaulted {realtime['defaulted']}")
     print(f"\nload average at the end: {os.getloadavg()[0]:.1f}")
+    return 0
+
+
+def compare(args) -> int:
+    """Before/after in one run: the baseline tree and this tree, alternating, recorder on."""
+    os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 80))
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    here = str(Path(__file__).resolve().parents[1])
+    print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores, "
+          f"Python {platform.python_version()}, load average {os.getloadavg()[0]:.1f}; "
+          f"baseline {args.baseline}, this tree {here}")
+    lock = ["--mode", "lockstep", "--hours", str(args.hours), "--seed", "0"]
+    keeper = ["--representation", "cmac", "--seed", "0"]
+    rates: dict[str, list[float]] = {"baseline": [], "this tree": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(args.repeats):
+            for name, code in (("baseline", args.baseline), ("this tree", here)):
+                r = run(Path(tmp), lock, keeper, record=True, code=code)
+                rates[name].append(r["cycles_per_s"])
+                print(f"{name}: {r['cycles_per_s']:.0f} cycles/s, defaulted {r['defaulted']}",
+                      flush=True)
+    print("\n| lockstep 3v2, 3 cmac keepers + recorder | cycles/s (median) | runs |")
+    print("|---|---|---|")
+    for name, values in rates.items():
+        print(f"| {name} | {float(np.median(values)):.0f} | "
+              + ", ".join(f"{v:.0f}" for v in values) + " |")
+    ratio = [b / a for a, b in zip(rates["baseline"], rates["this tree"])]
+    print(f"\nthis tree / baseline per pair: {', '.join(f'{x:.2f}' for x in ratio)}; median "
+          f"{float(np.median(ratio)):.2f}; load average at the end {os.getloadavg()[0]:.1f}")
     return 0
 
 

@@ -244,7 +244,8 @@ class NodeParams:
                 raise ConfigError(f"parameter {name}: wrong type ({e}); "
                                   f"{f.kind} expected") from None
             except InvalidParameterValueException as e:
-                raise ConfigError(f"parameter {name}: {_reason(e)}") from None
+                raise ConfigError(f"{name} must be {range_text(f.rule)} ({_reason(e)})") \
+                    from None
             try:
                 values[name] = self._value(f, p.value)
             except ValueError as e:
@@ -326,6 +327,15 @@ class NodeParams:
         self.config = new
         for apply in dict.fromkeys(self.handlers[n] for n in changed if n in self.handlers):
             apply(new)
+
+
+def range_text(rule: Rule) -> str:
+    """What a range allows, in words: ">= 0", "in 1.0..60000.0"."""
+    if rule.hi is None:
+        return f">= {rule.lo}"
+    if rule.lo is None:
+        return f"<= {rule.hi}"
+    return f"in {rule.lo}..{rule.hi}"
 
 
 def _reason(e: Exception) -> str:

@@ -60,7 +60,8 @@ def test_bag_opens_with_mcap_and_rosbags(procs, policy_keepers, tmp_path):
     for a in AGENTS:
         assert counts[f"/keepaway/{a}/state"] == cycles + episodes
     assert len(set(seen)) == len(seen) == cycles + episodes
-    assert counts["/clock"] == cycles and counts["/keepaway/episodes"] == episodes
+    # /clock: one per batch of states (an episode's end has its own cycle of simulated time)
+    assert counts["/clock"] == cycles + episodes and counts["/keepaway/episodes"] == episodes
 
     with AnyReader([bag]) as reader:
         by_topic = {c.topic: c for c in reader.connections}

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import signal
 import sys
 import time
@@ -224,14 +225,14 @@ def main(argv: list[str] | None = None) -> int:
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
     rec.node.get_logger().info(f"recording to {path}")
-    next_look = 0.0
+    last_look = -math.inf
     try:
         while not stop:
             loop.spin_once(0.1)
-            if time.monotonic() >= next_look:
+            if time.monotonic() >= last_look + rec.cfg.discover_every_s:  # may change
                 for sub in rec.discover():
                     loop.add_subscription(sub)
-                next_look = time.monotonic() + rec.cfg.discover_every_s
+                last_look = time.monotonic()
         loop.take_all()
     finally:
         writer.close()
