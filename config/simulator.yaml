@@ -9,6 +9,9 @@
     task: 3v2
     # side of the square region (m) [read-only]
     region_size_m: 20.0
+    # physics preset: v9 (the paper's era) or server19 (keepaway_sim.params.PHYSICS_PRESETS)
+    # [read-only]
+    physics: v9
     # game seed: same seed, same episodes [read-only]
     seed: 0
     # lockstep or realtime [read-only]

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepaway_sim import KeepawayGame, TaskConfig
+from keepaway_sim.params import DEFAULT_PHYSICS, PHYSICS_PRESETS
 from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
 
 CYCLES_PER_HOUR = 36_000
@@ -30,6 +31,8 @@ class SimConfig:
     """NvM task name"""
     region_size_m: float = 20.0
     """side of the square region (m)"""
+    physics: str = DEFAULT_PHYSICS
+    """physics preset: v9 (the paper's era) or server19 (keepaway_sim.params.PHYSICS_PRESETS)"""
     seed: int = 0
     """game seed: same seed, same episodes"""
     mode: str = "lockstep"
@@ -61,6 +64,7 @@ NODE = "keepaway_simulator"
 # Ranges and what may change while the node runs; every other field is read-only.
 RULES = {
     "region_size_m": Rule(lo=8.0, hi=1000.0),
+    "physics": Rule(choices=tuple(sorted(PHYSICS_PRESETS))),
     "mode": Rule(choices=("lockstep", "realtime")),
     "seed": Rule(lo=0),
     "episodes": Rule(lo=0),
@@ -84,6 +88,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--task", help=f"task NvM [task] (default {d.task})")
     p.add_argument("--region-size", type=float, dest="region_size_m",
                    help=f"region side in metres [region_size_m] (default {d.region_size_m})")
+    p.add_argument("--physics", choices=sorted(PHYSICS_PRESETS),
+                   help=f"physics preset [physics] (default {d.physics})")
     p.add_argument("--seed", type=int, help=f"[seed] (default {d.seed})")
     p.add_argument("--mode", choices=("lockstep", "realtime"), help=f"[mode] (default {d.mode})")
     p.add_argument("--episodes", type=int, help="stop after N episodes [episodes]")
@@ -120,7 +126,7 @@ def parse_flags(argv: list[str] | None) -> dict:
 def check_config(cfg: SimConfig) -> None:
     """ValueError for settings that cannot be used together."""
     try:
-        TaskConfig.from_name(cfg.task, cfg.region_size_m)
+        TaskConfig.from_name(cfg.task, cfg.region_size_m, cfg.physics)
     except ValueError as e:
         raise ValueError(f"task {cfg.task!r}, region_size_m {cfg.region_size_m}: {e}") from None
 
@@ -139,7 +145,7 @@ class SimulatorNode:
 
         self.params = params
         self.cfg = cfg = params.config
-        self.task = TaskConfig.from_name(cfg.task, cfg.region_size_m)
+        self.task = TaskConfig.from_name(cfg.task, cfg.region_size_m, cfg.physics)
         self.game = KeepawayGame(self.task, seed=cfg.seed, noise=cfg.noise)
         self.node = node
         for name in ("decision_timeout_s", "absent_timeout_s", "field_every"):

@@ -164,3 +164,21 @@ def test_a_node_named_by_a_parameter_is_made_under_that_name(make_node):
         node.destroy_node()
     finally:
         context.try_shutdown()
+
+
+def test_the_physics_preset_is_a_read_only_choice(make_node):
+    from rclpy.parameter import Parameter
+
+    from keepaway_sim import TaskConfig
+    from keepaway_sim.params import physics_preset
+    from keepaway_sim.ros.simulator_node import check_config
+    node = make_node("-p", "physics:=server19")
+    cfg = sim_params(node, check=check_config).config
+    assert cfg.physics == "server19"
+    task = TaskConfig.from_name(cfg.task, cfg.region_size_m, cfg.physics)
+    assert physics_preset(task.physics) == physics_preset("server19") != physics_preset("v9")
+    assert node.describe_parameter("physics").read_only
+    r = node.set_parameters([Parameter("physics", value="v9")])[0]
+    assert not r.successful and "read-only" in r.reason
+    with pytest.raises(ConfigError, match="must be one of server19, v9"):
+        sim_params(make_node("-p", "physics:=v12"))
