@@ -204,12 +204,11 @@ class SimLoop:
         """Dispatch decisions and requests until the tick that began at `start` is over; the
         start of the next one."""
         t0 = time.perf_counter()
-        while not self.stop:
-            deadline = start + self.sim.cfg.cycle_ms / 1000.0
-            now = time.perf_counter()
-            if now >= deadline:
+        while not self.stop:  # at least one look, so a late tick still takes what is ready
+            left = start + self.sim.cfg.cycle_ms / 1000.0 - time.perf_counter()
+            self.wait.spin_once(max(0.0, left))
+            if left <= 0:
                 break
-            self.wait.spin_once(deadline - now)
         self.t_wait += time.perf_counter() - t0
         return start + self.sim.cfg.cycle_ms / 1000.0
 

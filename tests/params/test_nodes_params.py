@@ -72,6 +72,8 @@ def test_simulator(procs, ros_node, tmp_path):
                  "    seed: 9\n")
     procs.sim("--seed", "5", "--episodes", "100000", "--ros-args", "--params-file", str(f),
               "-p", "mode:=realtime", "-p", "field_every:=0")
+    # it serves requests once it runs (before: JIT warm-up, waiting for the keepers)
+    wait_for(lambda: len(clocks) >= 1, 600, "the first cycle")
     sim = RemoteParams(ros_node, "keepaway_simulator")
     check_declared(sim, SimConfig, RULES)
     assert sim.get(["seed", "mode", "cycle_ms", "field_every"]) == {
@@ -82,7 +84,6 @@ def test_simulator(procs, ros_node, tmp_path):
         rejected(sim, "cycle_ms", bad, "cycle_ms")
     rejected(sim, "cycle_ms", 50, "type")
     rejected(sim, "field_every", -1, "out of range")
-    wait_for(lambda: len(clocks) >= 1, 120, "the first cycle")
     assert len(clocks) < 5  # one cycle a minute
     assert sim.set("cycle_ms", 10.0) == (True, "")
     wait_for(lambda: len(clocks) >= 40, 120, "cycles at the new pace")  # the tick under way too
@@ -93,8 +94,14 @@ def test_simulator(procs, ros_node, tmp_path):
 
 
 def test_lockstep_simulator_rejects_cycle_ms_with_a_reason(procs, ros_node):
+    from rosgraph_msgs.msg import Clock
+
+    from keepaway_sim.ros import topics as T
+    clocks = []
+    ros_node.create_subscription(Clock, T.CLOCK, clocks.append, T.READER_QOS)
     procs.keepers("--policy", "hand_coded")
     procs.sim("--episodes", "100000", "--wait-keepers", "600")
+    wait_for(lambda: len(clocks) >= 1, 600, "the first cycle")
     sim = RemoteParams(ros_node, "keepaway_simulator")
     rejected(sim, "cycle_ms", 50.0, "realtime mode only")
     assert sim.set("decision_timeout_s", 2.5) == (True, "")
