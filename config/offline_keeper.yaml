@@ -31,8 +31,8 @@
     last: 0
     # checkpoint to write; "" = checkpoints/<agent>_<method>.npz [read-only]
     out: ''
-    # train after this many seconds without a tuple (0: only marker or service) [changeable at run
-    # time]
+    # give up after this many seconds without a tuple and without the end marker (0: never)
+    # [changeable at run time]
     idle_timeout_s: 0.0
     # after the end marker, wait this long for tuples it counts that did not arrive yet
     # [changeable at run time]
