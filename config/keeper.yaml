@@ -34,3 +34,12 @@
     # readers the Decision topic must have before the keeper joins (simulator + recorder: 2); the
     # Experience topic needs one fewer [read-only]
     min_subscribers: 1
+    # give up (exit 1) after this long without a state from the simulator or, before joining,
+    # without the readers it needs; 0 = wait forever. Waiting is logged. [read-only]
+    simulator_timeout_s: 120.0
+    # write the checkpoint every N finished episodes, off the decision path (0: only at exit)
+    # [read-only]
+    checkpoint_every: 50
+    # after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done
+    # [read-only]
+    shutdown_timeout_s: 15.0

@@ -5,7 +5,8 @@
 # An explicit command-line flag wins over a value from this file.
 /keepaway_recorder:
   ros__parameters:
-    # bag file (.mcap); "" = bags/keepaway_<UTC time>.mcap (the parameter says which) [read-only]
+    # bag directory, or X.mcap (metadata.yaml beside it); "" = bags/keepaway_<UTC time> (the
+    # parameter says which) [read-only]
     output: ''
     # exact topics to record; () = every /keepaway topic and /clock (space-separated; "" = none)
     # [read-only]

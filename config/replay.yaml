@@ -5,7 +5,7 @@
 # An explicit command-line flag wins over a value from this file.
 /keepaway_replay:
   ros__parameters:
-    # the .mcap bag to replay (required) [read-only]
+    # the bag to replay (bag directory or .mcap; required) [read-only]
     bag: ''
     # only these topics (/clock among them to keep simulated time); () = all (space-separated; ""
     # = none) [read-only]

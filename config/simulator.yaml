@@ -22,8 +22,13 @@
     hours: 0.0
     # simulator noise [read-only]
     noise: true
-    # lockstep: longest wait for a due decision (then HoldBall, counted) [changeable at run time]
+    # lockstep: longest wait for a due decision of a keeper that is not alive (its decision
+    # writer's DDS liveliness lost: killed, or gone); then HoldBall, counted [changeable at run
+    # time]
     decision_timeout_s: 1.0
+    # lockstep: longest wait for a due decision of a keeper that is alive (e.g. starved of CPU)
+    # but silent; then HoldBall, counted (0: wait as long as it is alive) [read-only]
+    silent_timeout_s: 60.0
     # lockstep: wait for a keeper that missed its previous decision (rejoin detection) [changeable
     # at run time]
     absent_timeout_s: 0.05
@@ -31,8 +36,9 @@
     cycle_ms: 100.0
     # publish the field markers every so many cycles (0: never) [changeable at run time]
     field_every: 10
-    # at start, wait up to this long for every keeper to be connected [read-only]
-    wait_keepers_s: 30.0
+    # at start, wait up to this long for every keeper and reader to be matched, then exit 1
+    # without starting (0: wait forever) [read-only]
+    wait_keepers_s: 120.0
     # readers each state topic must have before the run starts (keeper + recorder: 2); the other
     # topics need one fewer [read-only]
     min_subscribers: 1

@@ -405,3 +405,25 @@ def params_yaml(node_key: str, cls, rules: dict[str, Rule], kinds: dict[str, str
                                default_flow_style=True, width=1000).strip()[1:-1]
         lines.append(f"    {'# ' if f.name in skip else ''}{value}")
     return "\n".join(lines) + "\n"
+
+
+def config_from_flags(prog: str, cls, rules: dict[str, Rule], flags: dict[str, Any],
+                      check=None, kinds: dict[str, str] | None = None):
+    """The config of the flags alone (no ROS parameters: e.g. bringup checking its children's
+    command lines), checked as NodeParams checks; a bad value exits 2 with one line."""
+    try:
+        cfg = cls(**flags)
+        for f in fields_of(cls, rules, kinds):
+            value = to_ros(getattr(cfg, f.name), f.kind, f.rule)
+            from_ros(value, f.kind, f.rule, f.optional)
+            r = f.rule
+            if f.kind in (INT, FLOAT) and ((r.lo is not None and value < r.lo)
+                                           or (r.hi is not None and value > r.hi)):
+                raise ValueError(f"{f.name} must be {range_text(r)}, got {value}")
+            if r.choices and value not in r.choices:
+                raise ValueError(f"{f.name} must be one of {', '.join(r.choices)}, got {value!r}")
+        if check is not None:
+            check(cfg)
+    except (TypeError, ValueError, OSError) as e:
+        fail(prog, str(e).splitlines()[0] if str(e) else repr(e))
+    return cfg

@@ -22,7 +22,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
+from keepaway_sim.ros.node_params import (
+    ConfigError, Rule, config_from_flags, declare_config, explicit_flags, fail,
+)
+from keeper_agents.ros.patience import Patience
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,13 @@ class KeeperConfig:
     min_subscribers: int = 1
     """readers the Decision topic must have before the keeper joins (simulator + recorder: 2);
     the Experience topic needs one fewer"""
+    simulator_timeout_s: float = 120.0
+    """give up (exit 1) after this long without a state from the simulator or, before joining,
+    without the readers it needs; 0 = wait forever. Waiting is logged."""
+    checkpoint_every: int = 50
+    """write the checkpoint every N finished episodes, off the decision path (0: only at exit)"""
+    shutdown_timeout_s: float = 15.0
+    """after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done"""
 
 
 # Ranges and what may change while the keeper runs; every other field is read-only.
@@ -66,6 +76,9 @@ RULES = {
     "save_on_exit": Rule(changeable=True),
     "learn": Rule(changeable=True),
     "min_subscribers": Rule(lo=1, hi=1000),
+    "simulator_timeout_s": Rule(lo=0.0, hi=1e7),
+    "checkpoint_every": Rule(lo=0),
+    "shutdown_timeout_s": Rule(lo=0.001, hi=1e6),
 }
 
 
@@ -94,6 +107,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-subscribers", type=int,
                    help="readers of its decisions before joining (with a recorder: 2) "
                         f"[min_subscribers] (default {d.min_subscribers})")
+    p.add_argument("--simulator-timeout", type=float, dest="simulator_timeout_s", metavar="S",
+                   help="exit 1 after S s without the simulator, 0: wait forever "
+                        f"[simulator_timeout_s] (default {d.simulator_timeout_s})")
+    p.add_argument("--checkpoint-every", type=int, metavar="N",
+                   help="write the checkpoint every N episodes, 0: at exit only "
+                        f"[checkpoint_every] (default {d.checkpoint_every})")
+    p.add_argument("--shutdown-timeout", type=float, dest="shutdown_timeout_s", metavar="S",
+                   help="longest shutdown after a signal, s [shutdown_timeout_s] "
+                        f"(default {d.shutdown_timeout_s})")
     return p
 
 
@@ -101,6 +123,16 @@ def parse_flags(argv: list[str] | None) -> dict:
     """The flags given (ROS arguments removed first); exits 2 with a message if bad."""
     from rclpy.utilities import remove_ros_args
     return explicit_flags(build_parser(), remove_ros_args(sys.argv[1:] if argv is None else argv))
+
+
+def parse_args(argv: list[str] | None) -> KeeperConfig:
+    """The config of the flags alone (no ROS parameters), checked; exits 2 if bad."""
+    cfg = config_from_flags("keeper", KeeperConfig, RULES, parse_flags(argv), check_config)
+    try:
+        build_actor_parts(cfg)
+    except (ValueError, OSError) as e:
+        fail("keeper", str(e).splitlines()[0])
+    return cfg
 
 
 def check_config(cfg: KeeperConfig) -> None:
@@ -136,6 +168,18 @@ def build_actor_parts(cfg: KeeperConfig):
     return task, k, seed, S.prepare(plan, task, seed)
 
 
+def weights_digest(rep) -> str:
+    """SHA-256 over a representation's learned arrays (names, dtypes, shapes, bytes): logged
+    when a keeper starts from a checkpoint, so a restart can be checked against the file."""
+    import hashlib
+    h = hashlib.sha256()
+    for key, a in sorted(rep.state_arrays().items()):
+        a = np.ascontiguousarray(a)
+        h.update(f"{key}:{a.dtype}:{a.shape}".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
 def warm_up(cfg: KeeperConfig, task, made) -> None:
     """Act and learn once with a throwaway twin, so JIT compilation never delays a decision."""
     state = np.ones(task.n_state_vars)
@@ -168,6 +212,7 @@ class KeeperNode:
 
         from keepaway_sim.ros import topics as T
         from keeper_agents.ros.actors import LearningActor, PolicyActor
+        from keeper_agents.ros.checkpointer import Checkpointer
 
         self.params = params
         self.cfg = cfg = params.config
@@ -187,7 +232,7 @@ class KeeperNode:
         a = cfg.agent
         self.state_sub = None  # created by join(): the simulator starts once it exists
         self.state_args = (AgentState, T.state_topic(a), self.on_state, T.READER_QOS)
-        self.decision_pub = node.create_publisher(Decision, T.decision_topic(a), T.STREAM_QOS)
+        self.decision_pub = node.create_publisher(Decision, T.decision_topic(a), T.DECISION_QOS)
         self.experience_pub = node.create_publisher(Experience, T.experience_topic(a),
                                                     T.STREAM_QOS)
         self.swap_srv = node.create_service(  # answered later by on_swap_request (deferred)
@@ -205,23 +250,34 @@ class KeeperNode:
         self.episode = -1
         self.decisions = self.states = self.swaps = 0
         self.t_decide = self.t_publish = 0.0
-        self.pending = None  # (header or None, plan, thread result)
+        self.pending = None  # (header or None, thread result) while a swap is being prepared
         # the representation's parameters in use (JSON object as given; reported on swaps)
         self.acting_params = json.loads(cfg.params) if cfg.params.strip() and not (
             cfg.policy or cfg.checkpoint) else {}
         self.pending_exp = None
+        self.simulator = Patience(f"the simulator's states on {T.state_topic(a)}",
+                                  cfg.simulator_timeout_s, self.log.info)
+        self.episodes_done = 0
+        self.checkpointer = None
+        if cfg.checkpoint_every and self.actor.representation is not None:
+            self.checkpointer = Checkpointer(self.checkpoint_path(), self.log.info,
+                                             self.log.warning)
 
     # ---- hot path ---------------------------------------------------------------------------
     def on_state(self, msg) -> None:
         """AgentState -> decision (if due) -> Decision, then its Experience; episode ends."""
         self.current = msg
         self.states += 1
+        self.simulator.heard()
         if msg.episode != self.episode:
             self.actor.drop_trajectory()  # a new episode without the old one's end: start over
             self.episode = msg.episode
         if msg.end_reason:
             self.actor.end_episode(msg.reward, msg.cycle)
             self.episode = -1
+            self.episodes_done += 1
+            if self.checkpointer and self.episodes_done % self.cfg.checkpoint_every == 0:
+                self.checkpointer.submit(self.actor.representation)
             return
         if not msg.must_decide:
             return
@@ -238,24 +294,42 @@ class KeeperNode:
         self.t_decide += t1 - t0
         self.t_publish += time.perf_counter() - t1
 
-    def join(self, timeout_s: float, stop: list) -> None:
-        """Subscribe to the state once enough readers (e.g. the recorder) see our topics, so
-        nothing we publish is missed by them; after timeout_s join anyway, with a warning."""
+    def readers_matched(self) -> bool:
         n = self.cfg.min_subscribers
-        deadline = time.monotonic() + timeout_s
-        while n > 1 and not stop and time.monotonic() < deadline and not (
-                self.decision_pub.get_subscription_count() >= n
-                and self.experience_pub.get_subscription_count() >= n - 1):
-            time.sleep(0.05)
-        if self.experience_pub.get_subscription_count() < n - 1:
-            self.log.warning(f"joining with fewer than {n - 1} readers of the experience")
-        self.state_sub = self.node.create_subscription(*self.state_args)
+        return (self.decision_pub.get_subscription_count() >= n
+                and self.experience_pub.get_subscription_count() >= n - 1)
 
-    def flush(self, timeout_s: float) -> None:
-        """Wait until every reader (e.g. the recorder) acknowledged our decisions/experience."""
+    def join(self, stop: list, loop) -> bool:
+        """Subscribe to the state once every reader (e.g. the recorder) has matched our topics,
+        so nothing we publish is missed by them; services are served meanwhile (`loop`).
+        False: stopped, or gave up waiting (logged)."""
+        n = self.cfg.min_subscribers
+        readers = Patience(f"the readers of its topics ({n} of {self.decision_pub.topic_name}, "
+                           f"{n - 1} of {self.experience_pub.topic_name}: the simulator"
+                           f"{' and the recorder' if n > 1 else ''})",
+                           self.cfg.simulator_timeout_s, self.log.info)
+        while not stop and not self.readers_matched():
+            if readers.check():
+                self.log.error(f"{readers.give_up_message()}: not joining")
+                return False
+            loop.spin_once(0.05)
+        self.state_sub = self.node.create_subscription(*self.state_args)
+        loop.add_subscription(self.state_sub)
+        self.simulator.heard()
+        return not stop
+
+    def flush(self, timeout_s: float) -> bool:
+        """Wait (timeout_s in all) until every reader (e.g. the recorder) acknowledged our
+        decisions and experience; False if some were not (a reader gone or too slow)."""
         from rclpy.duration import Duration
+        deadline = time.monotonic() + timeout_s
+        acked = True
         for pub in (self.decision_pub, self.experience_pub):
-            pub.wait_for_all_acked(Duration(nanoseconds=int(timeout_s * 1e9)))
+            left = max(0.0, deadline - time.monotonic())
+            acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
+        if not acked:
+            self.log.warning(f"not every reader acknowledged everything within {timeout_s:g} s")
+        return acked
 
     def stats(self) -> str:
         """One line: states taken, decisions, mean time to decide and to publish."""
@@ -294,22 +368,26 @@ class KeeperNode:
             self.reply(header, False, f"rejected: {e}")
 
     def start_swap(self, name: str, parameters: str, method: str, source: str, header) -> None:
-        """Check the request (ValueError: nothing changes), then prepare it in a thread."""
+        """Refuse at once what needs no plugin to refuse (ValueError: nothing changes); check
+        the rest and prepare in a thread: checking parameters imports the plugin (torch for nn),
+        which must never delay a decision. The answer comes from on_swap_ready."""
         if self.actor.representation is None:
             raise ValueError(f"{self.cfg.agent} acts with the policy {self.actor.name!r}; "
                              "nothing to swap")
         if self.pending is not None:
             raise ValueError("a swap is already being prepared")
         from keeper_agents.ros import swap as S
-        plan = S.check_request(name, parameters, method, source)
+        from keeper_agents.ros.preload import preload_for
         # the source of complexify: a snapshot, so the old one can go on learning meanwhile
-        current = copy.deepcopy(self.actor.representation) if plan.method == "complexify" \
-            else None
+        current = copy.deepcopy(self.actor.representation) \
+            if S.normal_method(method) == "complexify" else None
         box: dict = {}
-        self.pending = (header, plan, box)
+        self.pending = (header, box)
 
         def work():
             try:
+                preload_for(name)  # torch's libraries, without holding the GIL
+                box["plan"] = plan = S.check_request(name, parameters, method, source)
                 box["rep"] = S.prepare(plan, self.task, self.seed, current, self.cfg.agent)
                 warm_up_representation(box["rep"], self.task)
             except Exception as e:  # noqa: BLE001 - reported through the response
@@ -320,12 +398,12 @@ class KeeperNode:
 
     def on_swap_ready(self) -> None:
         """Guard condition: the prepared representation replaces the old one, between decisions."""
-        header, plan, box = self.pending
+        header, box = self.pending
         self.pending = None
         try:
             if "error" in box:
                 raise box["error"]
-            new = box["rep"]
+            new, plan = box["rep"], box["plan"]
             new.explore = self.cfg.learn
             old = self.actor.swap(new)
         except Exception as e:  # noqa: BLE001 - every failure becomes the response
@@ -368,7 +446,14 @@ class KeeperNode:
         if self.pending is not None:
             raise ValueError("a swap is already being prepared")
         from keeper_agents.ros import swap as S
-        S.check_request(cfg.representation, cfg.params, S.FRESH, "")
+        S.check_name(cfg.representation)  # the rest is checked off the decision thread
+        if cfg.params.strip():
+            try:
+                parameters = json.loads(cfg.params)
+            except json.JSONDecodeError as e:
+                raise ValueError(f"params must be a JSON object: {e}") from None
+            if not isinstance(parameters, dict):
+                raise ValueError("params must be a JSON object")
 
     def on_representation_set(self, cfg: KeeperConfig) -> None:
         """Accepted: prepare the fresh representation (the parameters say the target; a failed
@@ -413,7 +498,8 @@ class KeeperNode:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point: run the keeper until SIGINT/SIGTERM, then save its checkpoint."""
+    """Entry point: run the keeper until SIGINT/SIGTERM (or the simulator is gone longer than
+    --simulator-timeout: exit 1), then save its checkpoint; shutdown is bounded."""
     flags = parse_flags(argv)
     import rclpy
     from rclpy.node import Node
@@ -442,22 +528,49 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    keeper.join(30.0, stop)
-    loop = WaitLoop(keeper.node, [keeper.state_sub], guards=[keeper.swap_ready],
+    rep = keeper.actor.representation
+    origin = (f" from checkpoint {keeper.cfg.checkpoint} (weights sha256 {weights_digest(rep)})"
+              if keeper.cfg.checkpoint and rep is not None else "")
+    keeper.log.info(f"{keeper.cfg.agent} acting with {keeper.actor.name}{origin}")
+    rc = 0
+    loop = WaitLoop(keeper.node, [], guards=[keeper.swap_ready],
                     deferred={keeper.swap_srv: keeper.on_swap_request})
-    keeper.log.info(f"{cfg.agent} acting with {keeper.actor.name}")
     try:
-        while not stop:
-            loop.spin_once(0.1)
+        if keeper.join(stop, loop):
+            rc = run(keeper, stop, loop)
+        elif not stop:
+            rc = 1  # gave up waiting for its readers (logged)
+        loop.close()
+        bound_shutdown(cfg.shutdown_timeout_s)
         keeper.log.info(keeper.stats())
-        keeper.flush(10.0)
+        if keeper.checkpointer:
+            keeper.checkpointer.close(cfg.shutdown_timeout_s / 3)
         if keeper.cfg.save_on_exit and keeper.actor.representation is not None:
             keeper.log.info(f"saved {keeper.save()}")
+        keeper.flush(cfg.shutdown_timeout_s / 3)
     finally:
         loop.close()
         keeper.node.destroy_node()
         rclpy.try_shutdown()
+    return rc
+
+
+def run(keeper: KeeperNode, stop: list, loop) -> int:
+    """Act until stopped (0) or the simulator has been silent past its timeout (1)."""
+    while not stop:
+        loop.spin_once(0.1)
+        if keeper.simulator.check():
+            keeper.log.error(f"{keeper.simulator.give_up_message()}: exiting "
+                             "(--simulator-timeout 0 waits forever)")
+            return 1
     return 0
+
+
+def bound_shutdown(timeout_s: float) -> None:
+    """Exit (1, with every thread's traceback on stderr) if shutting down takes over timeout_s:
+    faulthandler's watchdog is a C thread, so it fires even if rclpy or DDS hold the GIL."""
+    import faulthandler
+    faulthandler.dump_traceback_later(timeout_s, exit=True)
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 """`ros2 run keepaway collect`: play a checkpoint or benchmark policy in-process, write experience.
 
-The bag holds `/keepaway/<agent>/experience` in the same MCAP format as the recorder writes.
+The bag (a rosbag2 bag directory, or a bare .mcap) holds `/keepaway/<agent>/experience` in the
+format the recorder writes; it appears under its name only when complete.
 """
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import sys
 from keeper_agents.representations import load_representation
 from keepaway_sim import TaskConfig
 from keepaway_sim.cli.args import SEED, Parser, add_force, number, task_name
-from keepaway_sim.outputs import atomic_path, check_output_file
+from keepaway_sim.outputs import check_output_file
 from keepaway_sim.policies import POLICIES
 from transfer_tools.cli.common import run_cli
 from transfer_tools.experience import write_experience
@@ -37,7 +38,9 @@ def parser() -> Parser:
     p.add_argument("--explore", action="store_true",
                    help="act exploring (default: greedy / NEAT champion)")
     p.add_argument("--seed", type=SEED, default=0, help="game seed")
-    p.add_argument("--out", required=True, help="output .mcap file (new unless --force)")
+    p.add_argument("--out", required=True,
+                   help="output bag: a directory (rosbag2 bag) or a .mcap file (new unless "
+                        "--force)")
     add_force(p)
     return p
 
@@ -72,8 +75,8 @@ def main(argv: list[str] | None = None) -> int:
                       record=True, record_agents=args.agent)
         if len(result.experience) == 0:
             raise ValueError(f"no experience recorded for agents {args.agent}")
-        with atomic_path(args.out) as tmp:  # no partial bag under the final name
-            write_experience(tmp, result.experience)
+        # written under a temporary name and renamed: no partial bag under the final name
+        write_experience(args.out, result.experience, overwrite=args.force)
         print(f"wrote {args.out}: {result.experience.summary()}; "
               f"{len(result.hold_time_s)} episodes played, mean hold "
               f"{result.hold_time_s.mean():.2f} s")

@@ -32,7 +32,7 @@ class ReplayConfig:
     """What the replay is run with."""
 
     bag: str = ""
-    """the .mcap bag to replay (required)"""
+    """the bag to replay (bag directory or .mcap; required)"""
     topics: tuple[str, ...] = ()
     """only these topics (/clock among them to keep simulated time); () = all"""
     rate: float = 1.0
@@ -84,7 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="replay", description=__doc__.splitlines()[0],
         epilog="Every flag sets the ROS parameter named in brackets; --ros-args -p NAME:=VALUE "
                "and --params-file FILE set them too (an explicit flag wins).")
-    p.add_argument("bag", nargs="?", help="bag file (.mcap) [bag]")
+    p.add_argument("bag", nargs="?", help="bag directory or .mcap file [bag]")
     p.add_argument("--topics", nargs="+", metavar="TOPIC",
                    help="only these topics (default: all, /clock included) [topics]")
     pace = p.add_mutually_exclusive_group()
@@ -389,6 +389,9 @@ def main(argv: list[str] | None = None) -> int:
         if cfg.wait_subscribers:
             replay.wait_for_subscribers(cfg.wait_subscribers, cfg.wait_timeout_s)
         wall = replay.run()
+    except BagError as e:  # damage found while playing (a chunk that fails its check)
+        say(f"error: {str(e).splitlines()[0]}")
+        return 1
     finally:
         loop.close()
         rn.node.destroy_node()
