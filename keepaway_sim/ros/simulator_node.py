@@ -181,6 +181,8 @@ def main(argv: list[str] | None = None) -> int:
     loop = SimLoop(sim)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, loop.request_stop)
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     try:
         summary = loop.run()
     finally:

@@ -365,6 +365,8 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     keeper.join(30.0, stop)
     loop = WaitLoop(keeper.node, [keeper.state_sub], guards=[keeper.swap_ready],
                     deferred={keeper.swap_srv: keeper.on_swap_request})

@@ -292,6 +292,8 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     say(f"collecting {', '.join(keeper.topics)} for {cfg.method} -> {cfg.target}")
     try:
         while not stop and keeper.done is None:

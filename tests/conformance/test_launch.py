@@ -8,6 +8,7 @@ import pytest
 
 import ros2_tools
 from keepaway_sim.ros import bringup
+from keepaway_sim.ros.processes import command_line
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -66,3 +67,19 @@ def test_launch_ends_with_the_simulator(ros2, ros2_procs, tmp_path):
     assert result.returncode == 0, result.stdout + result.stderr
     assert "the simulator ended" in result.stdout + result.stderr
     assert "simulator: 3 episodes" in result.stdout + result.stderr
+
+
+def test_nodes_end_when_launch_is_killed_by_sigterm(ros2, ros2_procs, tmp_path):
+    """launch dies on SIGTERM leaving its children (its own log says so); keepaway's nodes end
+    with their `ros2` parent all the same."""
+    launch = ros2_procs.start("launch", *LAUNCH, "mode:=realtime", "hours:=1000",
+                              "policy:=hand_coded", f"out:={tmp_path / 'run'}")
+    nodes = ["/keepaway_simulator", "/keeper_0", "/keeper_1", "/keeper_2"]
+    ros2.until(["node", "list"], lambda r: set(nodes) <= set(r.stdout.split()), 360)
+    children = [p for p in ros2_tools.descendants(launch.pid)
+                if any(a.endswith(("/lib/keepaway/simulator", "/lib/keepaway/keeper"))
+                       for a in command_line(p))]
+    assert len(children) == 4, children
+    ros2_procs.remember_tree()
+    ros2_procs.stop("launch", signal.SIGTERM, group=False)
+    assert ros2_tools.wait_gone(children, 120) == [], ros2_procs.log("launch")

@@ -184,6 +184,8 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     rec.node.get_logger().info(f"recording to {path}")
     next_look = 0.0
     try:

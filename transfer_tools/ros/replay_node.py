@@ -300,6 +300,8 @@ def main(argv: list[str] | None = None) -> int:
     replay = Replay(rn, loop, say)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, replay.request_stop)
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     pace = "as fast as possible" if cfg.fast else f"at {cfg.rate:g}x the recorded pace"
     say(f"{plan.reader.path}: {plan.total} messages on {len(plan.topics)} topics, {pace}"
         + (", looping" if cfg.loop else ""))
