@@ -58,7 +58,7 @@ class SimConfig:
     """realtime: wall time per cycle"""
     field_every: int = 10
     """publish the field markers every so many cycles (0: never)"""
-    wait_keepers_s: float = 120.0
+    wait_keepers_s: float = 600.0
     """at start, wait up to this long for every keeper and reader to be matched, then exit 1
     without starting (0: wait forever)"""
     min_subscribers: int = 1
@@ -288,6 +288,8 @@ def main(argv: list[str] | None = None) -> int:
     loop = SimLoop(sim)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, loop.request_stop)
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     try:
         summary = loop.run()
     except NotConnected as e:
