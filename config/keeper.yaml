@@ -36,7 +36,7 @@
     min_subscribers: 1
     # give up (exit 1) after this long without a state from the simulator or, before joining,
     # without the readers it needs; 0 = wait forever. Waiting is logged. [read-only]
-    simulator_timeout_s: 120.0
+    simulator_timeout_s: 600.0
     # write the checkpoint every N finished episodes, off the decision path (0: only at exit)
     # [read-only]
     checkpoint_every: 50

@@ -38,7 +38,7 @@
     field_every: 10
     # at start, wait up to this long for every keeper and reader to be matched, then exit 1
     # without starting (0: wait forever) [read-only]
-    wait_keepers_s: 120.0
+    wait_keepers_s: 600.0
     # readers each state topic must have before the run starts (keeper + recorder: 2); the other
     # topics need one fewer [read-only]
     min_subscribers: 1
