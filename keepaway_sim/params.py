@@ -19,7 +19,7 @@ server 19) never binds; the keepaway referee also restores stamina at every rese
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 
 import numpy as np
 
@@ -162,6 +162,43 @@ class KeepawayParams:
     it; the turnover is declared at the next cycle's check, after the ball-out check; the reset
     rotates the corner assignment over all keepers. False: the earlier simplified rule (any
     cycle without a taker resets, turnover declared at once, rotation over three corners)."""
+    # Skills as the UT Keepaway players do them (tjpalmer/keepaway player/BasicPlayer.cc,
+    # WorldModelPredict.cc, KeepawayPlayer.cc); each switch False restores the simplified skill.
+    ut_pass: bool = True
+    """PassBall by BasicPlayer::kickTo: speed from the ball's geometric decay, a repositioning
+    kick (kickBallCloseToBody) or freeze when one kick cannot reach it. False: one capped kick."""
+    ut_hold: bool = True
+    """HoldBall as BasicPlayer::holdBall (stay-still check, turn to the opponent goal, else
+    kickBallCloseToBody). False: the simplified hold (freeze when unreachable, face the centre)."""
+    ut_move: bool = True
+    """Moves as BasicPlayer::moveToPos / directTowards / dashToPoint (turn when the body is more
+    than when_to_turn_deg off, WorldModel::getPowerForDash, negative dashes to stop or go back)
+    and GetOpen's pass-lane cone as WorldModel::getNrInSetInCone. False: the simplified mover."""
+    ut_intercept: bool = True
+    """Interception and "who is fastest" by the UT iterative prediction
+    (WorldModel::predictCommandToInterceptBall, predictNrCyclesToPoint: turns and dashes
+    simulated). False: steady dash speed from the first cycle plus one turn."""
+    ut_follow_through: bool = True
+    """A passer repeats its pass only while the ball stays kickable on consecutive cycles
+    (KeepawayPlayer::keeperWithBall); the pass goes to the k-th closest teammate again.
+    False: the passer follows through until another player can kick."""
+    ut_takers: bool = True
+    """Takers as KeepawayPlayer::taker: markers mark the keeper with the fewest takers in the
+    pass-lane cone from the fastest keeper (BasicPlayer::markMostOpenOpponent); no run at a
+    held ball. False: mark the keeper farthest from any taker; run at a ball a keeper holds."""
+    taker_rush_held_ball: bool = True
+    """Not UT: a taker runs at a ball a keeper controls (moveToPos tolerating 30 degrees) instead
+    of intercepting it. With the UT takers' interception of a held ball and no interceptClose or
+    perception noise, takers here turn every cycle toward the held ball's predicted roll while
+    the hold flips it to the other side: nobody ever takes the ball. Off: as KeepawayPlayer."""
+    when_to_turn_deg: float = 7.0
+    """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
+    when_to_kick: float = 0.85
+    """PlayerSettings player_when_to_kick: kickTo shoots an out-of-reach pass anyway when the ball
+    gains this share of ball_accel_max; it freezes the ball when the kick rate exceeds this share
+    of kick_power_rate; else it repositions the ball."""
+    when_to_intercept: int = 30
+    """PlayerSettings player_when_to_intercept: cycles looked ahead when intercepting."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -174,6 +211,16 @@ class KeepawayParams:
         if self.getopen_border >= 0.5:
             raise ValueError(f"KeepawayParams.getopen_border must be < 0.5, got "
                              f"{self.getopen_border!r}")
+
+
+UT_SKILL_SWITCHES = ("ut_pass", "ut_hold", "ut_move", "ut_intercept", "ut_follow_through",
+                     "ut_takers")
+"""KeepawayParams switches of the UT skills (issue 11 item 5), for ablations."""
+
+
+def simple_skills(keepaway: KeepawayParams | None = None) -> KeepawayParams:
+    """``keepaway`` (default KeepawayParams()) with every UT skill switch off."""
+    return replace(keepaway or KeepawayParams(), **{f: False for f in UT_SKILL_SWITCHES})
 
 
 def pack_params(task: TaskConfig, server: ServerParams | None = None,
