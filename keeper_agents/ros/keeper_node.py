@@ -443,6 +443,8 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     rep = keeper.actor.representation
     origin = (f" from checkpoint {keeper.cfg.checkpoint} (weights sha256 {weights_digest(rep)})"
               if keeper.cfg.checkpoint and rep is not None else "")
