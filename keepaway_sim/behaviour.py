@@ -12,6 +12,9 @@ The KeepawayParams ut_* switches (on by default) replace these simplified skills
 players' own (skills.py, KeepawayPlayer.cc): kickTo passes, holdBall, the iterative
 interception and its "fastest teammate", follow-through only while the passer keeps the ball
 kickable on consecutive cycles, and the UT taker policy.
+
+Every player acts on its own world model (perception.py): keeper_commands and taker_commands
+run the logic on each player's row of wpos/wvel/wbody and keep that player's command.
 """
 
 from __future__ import annotations
@@ -61,8 +64,9 @@ def _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2):
 
 
 @njit(cache=True)
-def keeper_commands(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2):
-    """Commands of all keepers; records each decision's cycle. actions[i] < 0 means HoldBall."""
+def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2):
+    """Commands of all keepers as one world view (pos, vel, body) has them; records each
+    decision's cycle. actions[i] < 0 means HoldBall."""
     ball = n + m
     dec = L.LAST_DEC + n
     mates = np.empty(n, dtype=np.int64)
@@ -161,8 +165,8 @@ def most_open_keeper(pos, n, m, exclude):
 
 
 @njit(cache=True)
-def taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
-    """Commands of all takers (module docstring)."""
+def _taker_commands_view(pos, vel, body, n, m, pr, ctype, carg1, carg2):
+    """Commands of all takers (module docstring) as one world view has them."""
     if pr[L.UT_TAKERS] > 0.0:
         _ut_taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
         return
@@ -277,3 +281,61 @@ def _ut_taker(j, pos, vel, body, n, m, pr, ctype, carg1, carg2):
             face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
     else:
         _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball)
+
+
+@njit(cache=True)
+def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, carg1, carg2):
+    """Commands of all keepers, each from its own world model (row i of wpos, wvel, wbody;
+    perception.py): keeper i's command and decision bookkeeping come from the keeper logic run
+    on i's view. With full-state perception every view is the truth: one run."""
+    if pr[L.PERCEPTION] == L.PERCEPTION_FULL:
+        _keeper_commands_view(wpos[0], wvel[0], wbody[0], ist, actions, n, m, pr, ctype, carg1,
+                              carg2)
+        return
+    p = n + m
+    ist0 = ist.copy()
+    last = np.empty(n, dtype=np.int64)
+    passer = ist0[L.PASSER]
+    target = ist0[L.PASS_TARGET]
+    c = np.zeros(p, dtype=np.int64)
+    a1 = np.zeros(p)
+    a2 = np.zeros(p)
+    for i in range(n):
+        ist[:] = ist0
+        c[:] = 0
+        a1[:] = 0.0
+        a2[:] = 0.0
+        _keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, actions, n, m, pr, c, a1, a2)
+        ctype[i] = c[i]
+        carg1[i] = a1[i]
+        carg2[i] = a2[i]
+        last[i] = ist[L.LAST_DEC + i]
+        if ist[L.PASSER] == i and (ist0[L.PASSER] != i
+                                   or ist[L.PASS_TARGET] != ist0[L.PASS_TARGET]):
+            passer = i
+            target = ist[L.PASS_TARGET]
+    ist[:] = ist0
+    for i in range(n):
+        ist[L.LAST_DEC + i] = last[i]
+    ist[L.PASSER] = passer
+    ist[L.PASS_TARGET] = target
+
+
+@njit(cache=True)
+def taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2):
+    """Commands of all takers, each from its own world model (one run if full-state)."""
+    if pr[L.PERCEPTION] == L.PERCEPTION_FULL:
+        _taker_commands_view(wpos[n], wvel[n], wbody[n], n, m, pr, ctype, carg1, carg2)
+        return
+    p = n + m
+    c = np.zeros(p, dtype=np.int64)
+    a1 = np.zeros(p)
+    a2 = np.zeros(p)
+    for j in range(n, p):
+        c[:] = 0
+        a1[:] = 0.0
+        a2[:] = 0.0
+        _taker_commands_view(wpos[j], wvel[j], wbody[j], n, m, pr, c, a1, a2)
+        ctype[j] = c[j]
+        carg1[j] = a1[j]
+        carg2[j] = a2[j]

@@ -1,7 +1,8 @@
 """PettingZoo ParallelEnv over the keepers (``keepaway_3v2_v0``, ``keepaway_4v3_v0``, ...).
 
 One env step runs game cycles until some keeper must decide or the episode ends. Agents are
-``keeper_0..keeper_{n-1}``; every live agent gets its state vector (itself as K1) each step, but
+``keeper_0..keeper_{n-1}``; every live agent gets its state vector (itself as K1, from its own
+world model) each step, but
 only the due keepers' actions matter (info["deciding"]). Reward of a keeper = cycles since its
 previous decision, paid when it next decides or at the episode end, so with gamma = 1 an agent's
 rewards sum to the cycles from its first decision to the end (the SMDP reward of the paper).
@@ -18,7 +19,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from keepaway_sim.game import KeepawayGame
-from keepaway_sim.params import ServerParams
+from keepaway_sim.params import KeepawayParams, ServerParams
 from keepaway_sim.task import TaskConfig
 
 
@@ -35,7 +36,8 @@ class KeepawayParallelEnv(ParallelEnv):
 
     def __init__(self, task: TaskConfig | None = None, seed: int = 0, noise: bool = True,
                  params: ServerParams | None = None, max_cycles: int | None = None,
-                 render_mode: str | None = None, physics: str | None = None):
+                 render_mode: str | None = None, physics: str | None = None,
+                 behaviour: KeepawayParams | None = None):
         self.task = task if task is not None else TaskConfig()
         if physics is not None:  # a preset name overrides the task's (params.PHYSICS_PRESETS)
             self.task = dataclasses.replace(self.task, physics=physics)
@@ -49,6 +51,7 @@ class KeepawayParallelEnv(ParallelEnv):
         self._seed = seed
         self._noise = noise
         self._params = params
+        self._behaviour = behaviour
         self.possible_agents = [agent_id(k) for k in range(self.task.n_keepers)]
         self.agents: list[str] = []
         self.game: KeepawayGame | None = None
@@ -85,7 +88,7 @@ class KeepawayParallelEnv(ParallelEnv):
         if seed is not None or self.game is None:
             self.game = KeepawayGame(self.task, self._params,
                                      seed=self._seed if seed is None else seed,
-                                     noise=self._noise)
+                                     noise=self._noise, behaviour=self._behaviour)
         else:
             self.game.reset()
         while True:
@@ -132,7 +135,10 @@ class KeepawayParallelEnv(ParallelEnv):
 def parallel_env(task: TaskConfig | None = None, seed: int = 0, noise: bool = True,
                  params: ServerParams | None = None, max_cycles: int | None = None,
                  render_mode: str | None = None,
-                 physics: str | None = None) -> KeepawayParallelEnv:
+                 physics: str | None = None,
+                 behaviour: KeepawayParams | None = None) -> KeepawayParallelEnv:
     """PettingZoo parallel env for a task (default 3v2 on 20 x 20); physics: a preset name
-    ("v9", "server19") overriding task.physics."""
-    return KeepawayParallelEnv(task, seed, noise, params, max_cycles, render_mode, physics)
+    ("v9", "server19") overriding task.physics; behaviour.perception chooses what the players
+    act on and the keepers' observations are built from (their own world models)."""
+    return KeepawayParallelEnv(task, seed, noise, params, max_cycles, render_mode, physics,
+                               behaviour)

@@ -199,9 +199,20 @@ class KeepawayParams:
     of kick_power_rate; else it repositions the ball."""
     when_to_intercept: int = 30
     """PlayerSettings player_when_to_intercept: cycles looked ahead when intercepting."""
+    perception: str = "full"
+    """What the players act on (perception.py): "server" = world models built from the
+    server's quantised see (2 of 3 cycles) and sense_body messages, as the UT players do;
+    "exact" = the same timing and prediction without quantisation; "full" = the true state
+    every cycle (noise-free full-state mode). Still "full" by default: "server" is about 3x
+    slower per cycle and slows early learning (docs/benchmarks.md, Perception)."""
 
     def __post_init__(self) -> None:
+        if self.perception not in L.PERCEPTION_MODES:
+            raise ValueError(f"KeepawayParams.perception must be one of "
+                             f"{', '.join(L.PERCEPTION_MODES)}, got {self.perception!r}")
         for f in fields(self):
+            if f.name == "perception":
+                continue
             value = getattr(self, f.name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"KeepawayParams.{f.name} must be a finite number >= 0, got "
@@ -241,6 +252,7 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
         value = _CHOICES[name][s[name]] if name in _CHOICES else s[name]
         pr[getattr(L, name.upper())] = float(value)
     k = asdict(keepaway)
+    k["perception"] = L.PERCEPTION_MODES[k["perception"]]
     for name in k:
         pr[getattr(L, name.upper())] = float(k[name])
     if not noise:
@@ -249,6 +261,8 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
         pr[L.KICK_RAND] = 0.0
     pr[L.KICKABLE_DIST] = server.kickable_distance
     pr[L.HALF_REGION] = task.region_size_m / 2.0
+    pr[L.SEE_NOISE_OFF] = L.cycle_noise_size(task.n_keepers, task.n_takers)
+    pr[L.RESET_SEE_NOISE_OFF] = L.reset_noise_size(task.n_keepers, task.n_takers)
     return pr
 
 

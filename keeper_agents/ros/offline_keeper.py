@@ -25,6 +25,9 @@ from typing import Any
 
 from keepaway_sim.cli.args import SEED, Parser, add_force, number
 from keepaway_sim.outputs import check_output_file
+from keepaway_sim.ros.node_params import (
+    STRS, ConfigError, Rule, declare_config, explicit_flags, fail,
+)
 from transfer_tools.offline_run import TransferSpec
 from transfer_tools.ros.replay_node import END_TOPIC, strip_ros_args
 
@@ -47,13 +50,27 @@ class OfflineConfig(TransferSpec):
     """after the end marker, wait this long for tuples it counts that did not arrive yet"""
 
 
-def parse_args(argv: list[str] | None) -> OfflineConfig:
-    """Parse and check the command line (ROS arguments removed first); exits 2 if bad."""
+# Ranges and what may change while collecting; every other field is read-only.
+RULES = {
+    "region_size_m": Rule(lo=0.0, hi=68.0),
+    "seed": Rule(lo=0, hi=2**32 - 1),
+    "last": Rule(lo=0, hi=10**12, none=0, note="0: all"),
+    "idle_timeout_s": Rule(lo=0.0, hi=1e7, changeable=True),
+    "end_grace_s": Rule(lo=0.0, hi=1e7, changeable=True),
+}
+KINDS = {"agents": STRS}  # never empty, so a string array (ROS has no typed empty array)
+
+
+def build_parser() -> Parser:
+    """The command-line flags: shorthands for the node's ROS parameters of the same names
+    (flag dest = parameter name; --force is the command line's only)."""
     from transfer_tools.cli.common import episode_range, json_dict
     d = OfflineConfig()
-    p = Parser(prog="offline_keeper", description=__doc__.splitlines()[0])
+    p = Parser(prog="offline_keeper", description=__doc__.splitlines()[0],
+               epilog="Every flag but --force sets the ROS parameter of its name; --ros-args -p "
+                      "NAME:=VALUE and --params-file FILE set them too (an explicit flag wins).")
     p.add_argument("--agent", action="append", dest="agents", help="keeper_<k>, repeatable "
-                   "(default keeper_0)")
+                   "(default keeper_0) [agents]")
     p.add_argument("--method", default=d.method, help="transfer method (default %(default)s)")
     p.add_argument("--target", default=d.target, help="target representation")
     p.add_argument("--target-params", type=json_dict, default={}, help="JSON object")
@@ -73,15 +90,34 @@ def parse_args(argv: list[str] | None) -> OfflineConfig:
     p.add_argument("--end-grace", type=number("[0, 1e7]"), default=d.end_grace_s,
                    dest="end_grace_s",
                    metavar="S", help="wait for counted tuples after the end marker")
-    args = vars(p.parse_args(strip_ros_args(sys.argv[1:] if argv is None else argv)))
-    force = args.pop("force")
-    cfg = OfflineConfig(**{**args, "agents": tuple(args["agents"] or d.agents)})
+    return p
+
+
+def parse_flags(argv: list[str] | None) -> tuple[dict, bool]:
+    """(the flags given, --force) (ROS arguments removed first); exits 2 if one is malformed."""
+    flags = explicit_flags(build_parser(),
+                           strip_ros_args(sys.argv[1:] if argv is None else argv))
+    force = bool(flags.pop("force", False))
+    if "agents" in flags:
+        flags["agents"] = tuple(flags["agents"])
+    return flags, force
+
+
+def check_run(cfg: OfflineConfig, force: bool) -> None:
+    """check_config, and the checkpoint it writes must not replace a file unless forced."""
+    check_config(cfg)
+    source = cfg.source if cfg.source.endswith(".npz") else None
+    check_output_file(output_path(cfg), [source], force)
+
+
+def parse_args(argv: list[str] | None) -> OfflineConfig:
+    """The config of the flags alone (no ROS parameters), checked; exits 2 if bad."""
+    flags, force = parse_flags(argv)
+    cfg = OfflineConfig(**flags)
     try:
-        check_config(cfg)
-        source = cfg.source if cfg.source.endswith(".npz") else None
-        check_output_file(output_path(cfg), [source], force)
+        check_run(cfg, force)
     except (ValueError, OSError) as e:
-        p.error(str(e).splitlines()[0])
+        build_parser().error(str(e).splitlines()[0])
     return cfg
 
 
@@ -96,6 +132,8 @@ def check_config(cfg: OfflineConfig) -> None:
     from transfer_tools.methods import get_method
     from transfer_tools.offline_run import check_spec
 
+    if not cfg.agents:
+        raise ValueError("agents must name at least one keeper_<k>")
     for agent in cfg.agents:
         keeper_index(agent)
     method = get_method(cfg.method)
@@ -108,6 +146,10 @@ def check_config(cfg: OfflineConfig) -> None:
         raise ValueError(f"--last must be >= 1, got {cfg.last}")
     if cfg.idle_timeout_s < 0 or cfg.end_grace_s < 0:
         raise ValueError("--idle-timeout and --end-grace must be >= 0")
+
+
+def node_name(cfg: OfflineConfig) -> str:
+    return f"offline_{cfg.agents[0]}" if cfg.agents else "offline_keeper"
 
 
 def select_tuples(messages: list, cfg: OfflineConfig) -> list:
@@ -192,17 +234,20 @@ class EndWatch:
 class OfflineKeeperNode:
     """Wires the experience subscriptions, the end-marker subscription and the train service."""
 
-    def __init__(self, cfg: OfflineConfig, say):
+    def __init__(self, node, params, say):
+        """node: the rclpy node; params: its NodeParams (the config in use: params.config)."""
         from keepaway_msgs.msg import Experience
-        from rclpy.node import Node
         from rclpy.qos import DurabilityPolicy, QoSProfile
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
 
         from keepaway_sim.ros import topics as T
 
-        self.cfg, self.say = cfg, say
-        self.node = node = Node(f"offline_{cfg.agents[0]}")
+        self.cfg = cfg = params.config
+        self.say = say
+        self.node = node
+        for name in ("idle_timeout_s", "end_grace_s"):
+            params.handle(name, self.reconfigure)
         self.topics = [T.experience_topic(a) for a in cfg.agents]
         self.subs = [node.create_subscription(Experience, t, lambda m, t=t: self.on_tuple(t, m),
                                               T.READER_QOS) for t in self.topics]
@@ -214,6 +259,12 @@ class OfflineKeeperNode:
         self.tuples: list = []
         self.watch = EndWatch(self.topics, cfg.idle_timeout_s, cfg.end_grace_s)
         self.done: tuple[bool, str] | None = None  # (success, message) once trained
+
+    def reconfigure(self, cfg: OfflineConfig) -> None:
+        """New timeouts apply to the waiting under way."""
+        self.cfg = cfg
+        self.watch.idle_timeout_s, self.watch.end_grace_s = cfg.idle_timeout_s, cfg.end_grace_s
+        self.say(f"idle timeout {cfg.idle_timeout_s:g} s, end grace {cfg.end_grace_s:g} s")
 
     def on_tuple(self, topic: str, msg) -> None:
         self.tuples.append(msg)
@@ -272,13 +323,14 @@ class OfflineKeeperNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: collect until the end, train, write the checkpoint; 1 if training failed."""
-    cfg = parse_args(argv)
+    flags, force = parse_flags(argv)
 
     def say(text: str) -> None:
         print(f"offline_keeper: {text}", file=sys.stderr if text.startswith(("warning", "error"))
               else sys.stdout, flush=True)
 
     import rclpy
+    from rclpy.node import Node
     from rclpy.signals import SignalHandlerOptions
 
     from keepaway_sim.ros.topics import use_fast_dds_profile
@@ -287,11 +339,20 @@ def main(argv: list[str] | None = None) -> int:
     use_fast_dds_profile()
     rclpy.init(args=sys.argv if argv is None else ["offline_keeper", *argv],
                signal_handler_options=SignalHandlerOptions.NO)
-    keeper = OfflineKeeperNode(cfg, say)
+    try:
+        node, params = declare_config(Node, node_name, OfflineConfig, RULES, flags,
+                                      lambda c: check_run(c, force), KINDS)
+    except ConfigError as e:
+        rclpy.try_shutdown()
+        fail("offline_keeper", e)
+    cfg = params.config
+    keeper = OfflineKeeperNode(node, params, say)
     loop = WaitLoop(keeper.node, [*keeper.subs, keeper.end_sub])
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     say(f"collecting {', '.join(keeper.topics)} for {cfg.method} -> {cfg.target}")
     try:
         while not stop and keeper.done is None:
