@@ -151,7 +151,7 @@ def test_missing_ray_is_one_clear_error(monkeypatch, tmp_path, capsys):
 USER_SCENARIO = """
 # A user's scenario in the shipped format: Algorithm 2c from the hand-coded benchmark keepers.
 name: hand_coded_to_rbf
-trials: 4
+trials: 6
 block_hours: 0.05
 arms:
   - name: hand_coded_to_rbf

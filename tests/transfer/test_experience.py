@@ -14,10 +14,13 @@ from transfer_tools.experience import (
 from transfer_tools.play import FixedPolicy, play
 
 
+TUPLES = 600  # enough for a dozen whole episodes of hand-coded keepers (UT skills hold longer)
+
+
 @pytest.fixture(scope="module")
 def played() -> ExperienceTable:
     task = TaskConfig()
-    result = play(task, [FixedPolicy(task, "hand_coded")], seed=3, tuples=300, record=True)
+    result = play(task, [FixedPolicy(task, "hand_coded")], seed=3, tuples=TUPLES, record=True)
     return result.experience
 
 
@@ -25,7 +28,7 @@ def test_round_trip_through_mcap_is_identical(tmp_path, played):
     path = tmp_path / "exp.mcap"
     write_experience(path, played)
     again = read_experience(path)
-    assert len(again) == 300 and again.equals(played)
+    assert len(again) == TUPLES and again.equals(played)
     assert again.agents == ["keeper_0", "keeper_1", "keeper_2"]
     assert np.isnan(again.state[again.terminal]).all()
     assert (again.action[again.terminal] == -1).all()
