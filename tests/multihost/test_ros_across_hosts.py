@@ -9,7 +9,7 @@ import subprocess
 import pytest
 
 from graph import Placement, bag_messages, run_graph
-from hosts import HostProcesses, discovery_server_command, ros_env
+from hosts import KEEPER, SIM, HostProcesses, discovery_server_command, ros_env
 from netns import LOCAL
 from node_procs import reference_durations
 
@@ -78,13 +78,18 @@ def test_realtime_across_hosts_keeps_its_cycle(net, spread, tmp_path):
 
 
 def test_multicast_off_really_blocks_default_discovery(net, spread, tmp_path):
-    """The no-multicast network of the tests above is real: default discovery finds nobody."""
+    """The no-multicast network of the tests above is real: default discovery finds nobody, and
+    the simulator, missing its keepers, refuses to start."""
     net.set_multicast(False)
     procs = HostProcesses(tmp_path, ros_env(net, "multicast"))
     try:
-        end = run_graph(procs, spread, ["--seed", "11", "--episodes", "1", "--wait-keepers", "3",
-                                        "--decision-timeout", "0.2"], ["--policy", "hand_coded"])
+        for k, host in enumerate(spread.keepers):
+            procs.node(host, f"keeper_{k}", KEEPER, "--agent", f"keeper_{k}", "--policy",
+                       "hand_coded")
+        sim = procs.node(spread.sim, "simulator", SIM, "--episodes", "1", "--wait-keepers", "20")
+        rc = sim.wait(600)
+        log = procs.log(sim)
     finally:
         procs.close()
         net.set_multicast(True)
-    assert sum(end["received"].values()) == 0
+    assert rc != 0 and "not started" in log and "keeper_0" in log, log[-2000:]
