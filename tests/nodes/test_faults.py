@@ -102,8 +102,8 @@ def test_nn_swaps_rejected_or_accepted_never_stall_decisions(procs, ros_node):
     (["--seed", "-1"], "--seed must be >= 0"),
     (["--hours", "inf"], "--hours must be a finite number >= 0"),
     (["--task", "3x2"], "task name must look like '3v2'"),
-    (["--silent-timeout", "-2"], "simulator: silent_timeout_s must be >= 0"),
-    (["--checkpoint-every", "-1"], "keeper_0: --checkpoint-every must be >= 0"),
+    (["--silent-timeout", "-2"], "simulator: silent_timeout_s must be in 0.0..1000000.0"),
+    (["--checkpoint-every", "-1"], "keeper_0: checkpoint_every must be >= 0"),
 ])
 def test_bringup_refuses_bad_options_before_starting_anything(args, message, tmp_path):
     out = tmp_path / "run"
