@@ -42,4 +42,4 @@
     checkpoint_every: 50
     # after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done
     # [read-only]
-    shutdown_timeout_s: 15.0
+    shutdown_timeout_s: 45.0

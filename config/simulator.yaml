@@ -29,9 +29,10 @@
     # lockstep: longest wait for a due decision of a keeper that is alive (e.g. starved of CPU)
     # but silent; then HoldBall, counted (0: wait as long as it is alive) [read-only]
     silent_timeout_s: 60.0
-    # lockstep: wait for a keeper that missed its previous decision (rejoin detection) [changeable
-    # at run time]
-    absent_timeout_s: 0.05
+    # lockstep: wait for a keeper that missed its previous decision and is still not alive (0:
+    # default it at once; a rejoining keeper is alive again, so it is waited for) [changeable at
+    # run time]
+    absent_timeout_s: 0.0
     # realtime: wall time per cycle [changeable at run time]
     cycle_ms: 100.0
     # publish the field markers every so many cycles (0: never) [changeable at run time]

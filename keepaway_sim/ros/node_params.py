@@ -348,6 +348,8 @@ def explicit_flags(parser: argparse.ArgumentParser, argv: list[str]) -> dict[str
     """The flags given on the command line (and only those), by destination."""
     for action in parser._actions:  # noqa: SLF001 - argparse's documented-by-use action list
         if action.dest != "help":
+            if action.help and "%(default)" in action.help:  # --help must still show it
+                action.help = action.help.replace("%(default)s", str(action.default))
             action.default = argparse.SUPPRESS
     return vars(parser.parse_args(argv))
 

@@ -159,6 +159,9 @@ class SimLoop:
         silent_s = cfg.silent_timeout_s or math.inf
         t0 = now = time.perf_counter()
         said = False
+        if not all(sim.is_alive(k) for k in sim.due):
+            self.wait.spin_once(0)  # liveliness events and decisions already in: a zero
+            now = time.perf_counter()  # timeout must not default a keeper that is back
         while sim.due and not self.stop:
             waited = now - t0
             live = [k for k in sim.due if sim.is_alive(k)]

@@ -52,8 +52,9 @@ class SimConfig:
     silent_timeout_s: float = 60.0
     """lockstep: longest wait for a due decision of a keeper that is alive (e.g. starved of
     CPU) but silent; then HoldBall, counted (0: wait as long as it is alive)"""
-    absent_timeout_s: float = 0.05
-    """lockstep: wait for a keeper that missed its previous decision (rejoin detection)"""
+    absent_timeout_s: float = 0.0
+    """lockstep: wait for a keeper that missed its previous decision and is still not alive
+    (0: default it at once; a rejoining keeper is alive again, so it is waited for)"""
     cycle_ms: float = 100.0
     """realtime: wall time per cycle"""
     field_every: int = 10

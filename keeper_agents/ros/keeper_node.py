@@ -62,7 +62,7 @@ class KeeperConfig:
     without the readers it needs; 0 = wait forever. Waiting is logged."""
     checkpoint_every: int = 50
     """write the checkpoint every N finished episodes, off the decision path (0: only at exit)"""
-    shutdown_timeout_s: float = 15.0
+    shutdown_timeout_s: float = 45.0
     """after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done"""
 
 

@@ -1,6 +1,7 @@
 """`ros2 launch keepaway keepaway.launch.py` starts bringup's graph and stops cleanly on Ctrl-C."""
 from __future__ import annotations
 
+import re
 import signal
 import time
 
@@ -58,7 +59,17 @@ def test_launch_runs_the_graph_and_stops_on_ctrl_c(ros2, ros2_procs, tmp_path):
     bag = bringup.parse_args(["--hours", "1", "--record", "--out", str(out)]).record
     topics = bringup.bag_topics(bag)  # a finished bag: the strict reader opens it
     assert topics["/keepaway/keeper_0/state"][1] > 0, topics
-    assert "process has died" not in log or "exit code 0" in log
+    failed = [line for line in log.splitlines()
+              if "process has died" in line and "exit code 0," not in line]
+    assert not failed, lines_of_processes(log, failed)
+
+
+def lines_of_processes(log: str, died: list[str]) -> str:
+    """Every line launch printed for the processes of these 'process has died' lines, so a
+    failure shows why they ended (a whole launch log is cut short in pytest's report)."""
+    tags = {m.group(1) for line in died if (m := re.search(r"\[([\w.-]+)\]: process has died",
+                                                             line))}
+    return "\n".join(line for line in log.splitlines() if any(f"[{t}]" in line for t in tags))
 
 
 def test_launch_ends_with_the_simulator(ros2, ros2_procs, tmp_path):
