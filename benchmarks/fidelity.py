@@ -1,6 +1,7 @@
 """Fidelity: this simulator beside the real soccer server (issue 11's calibration numbers).
 
-Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--write docs/benchmarks.md]
+Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
+                                   [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
 10 %, ball-out share within 8 percentage points); (2) the `v9` preset (the default) on the
@@ -9,7 +10,9 @@ fidelity mechanism switched off in turn under `server19`. --write replaces the s
 the fidelity markers in the given markdown file (machine and date included).
 
 Episodes come from the batched kernel (keepaway_sim.run_episodes: 16 games seeded (seed, b),
-the first episodes of each game, so short episodes are not favoured).
+the first episodes of each game, so short episodes are not favoured). --perception chooses the
+players' world models for every row (default: KeepawayParams' default); the ablation's
+"perception" rows switch it from there.
 """
 
 from __future__ import annotations
@@ -93,6 +96,10 @@ ABLATIONS = [
     Switch("UT moveToPos (7 deg, negative dashes)", "simplified movement",
            keepaway={"ut_move": False}),
     Switch("UT interception", "steady-speed interception", keepaway={"ut_intercept": False}),
+    Switch("UT interceptClose", "predictCommandToInterceptBall's move only",
+           keepaway={"ut_intercept_close": False}),
+    Switch("takers intercept a held ball (UT)", "takers run at a ball a keeper holds (not UT)",
+           keepaway={"taker_rush_held_ball": True}),
     Switch("UT pass follow-through", "simplified follow-through",
            keepaway={"ut_follow_through": False}),
     Switch("UT takers (marking)", "simplified marking", keepaway={"ut_takers": False}),
@@ -120,11 +127,15 @@ class Stats:
                    float(np.percentile(s, 90)), 100.0 * float(np.mean(reasons == L.END_BALL_OUT)))
 
 
+BASE = {"perception": KeepawayParams().perception}
+"""KeepawayParams overrides of every row (main's --perception)."""
+
+
 def measure(task: TaskConfig, policy: str, episodes: int, seed: int,
             switch: Switch | None = None) -> Stats:
     """Play ``episodes`` of ``policy`` under the task's preset with ``switch`` off."""
     server = physics_preset(task.physics)
-    keepaway = KeepawayParams()
+    keepaway = KeepawayParams(**BASE)
     if switch is not None:
         server = dataclasses.replace(server, **switch.server)
         keepaway = dataclasses.replace(keepaway, **switch.keepaway)
@@ -224,20 +235,26 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--episodes", type=int, default=2000, help="episodes per row")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--perception", choices=list(L.PERCEPTION_MODES),
+                   default=KeepawayParams().perception,
+                   help="players' world models in every row (default %(default)s)")
+    p.add_argument("--no-v9", action="store_true", help="skip the v9 table")
     p.add_argument("--no-ablation", action="store_true")
     p.add_argument("--write", metavar="MARKDOWN", help="replace the fidelity section there")
     args = p.parse_args(argv)
     if args.episodes < 2:
         print(f"fidelity: error: --episodes must be >= 2, got {args.episodes}", file=sys.stderr)
         return 2
+    BASE["perception"] = args.perception
     t0 = time.perf_counter()
     out = []
     s19, full = server19_table(args.episodes, args.seed)
     out += ["#### `server19` preset beside the real server (3v2, 20 m)", "", *s19, ""]
     print("\n".join(out), flush=True)
-    v9 = ["#### `v9` preset (default)", "", *v9_table(args.episodes, args.seed), ""]
-    print("\n".join(v9), flush=True)
-    out += v9
+    if not args.no_v9:
+        v9 = ["#### `v9` preset (default)", "", *v9_table(args.episodes, args.seed), ""]
+        print("\n".join(v9), flush=True)
+        out += v9
     if not args.no_ablation:
         ab = ["#### Ablation under `server19` (3v2, 20 m): each mechanism off in turn "
               "(change against the full preset in brackets)", "",
@@ -246,7 +263,8 @@ def main(argv: list[str] | None = None) -> int:
         out += ab
     wall = time.perf_counter() - t0
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed}` "
+    head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed} "
+            f"--perception {args.perception}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
             f"within {100 * MEAN_TOL:.0f} %, ball-out share within {OUT_TOL_PP:.0f} pp.")

@@ -64,9 +64,12 @@ def _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2):
 
 
 @njit(cache=True)
-def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2):
-    """Commands of all keepers as one world view (pos, vel, body) has them; records each
-    decision's cycle. actions[i] < 0 means HoldBall."""
+def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, carg2, only):
+    """Commands of the keepers as one world view (pos, vel, body) has them; records each
+    decision's cycle. actions[i] < 0 means HoldBall. only < 0: every keeper's; only >= 0 (UT
+    interception only): just keeper ``only``'s command and bookkeeping (another decider's pass
+    still takes the passer role first, as in the full run), the same values at a fraction of
+    the cost."""
     ball = n + m
     dec = L.LAST_DEC + n
     mates = np.empty(n, dtype=np.int64)
@@ -75,13 +78,18 @@ def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, 
         if ist[dec + i] == 1:
             any_decider = True
             a = actions[i]
+            if only >= 0 and i != only:
+                if 0 < a < n:
+                    ist[L.PASSER] = i
+                continue
             if a <= 0 or a >= n:
                 _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2)
             else:
                 _keeper_pass(i, a, n, m, pos, vel, body, ist, mates, pr, ctype, carg1, carg2)
             ist[L.LAST_DEC + i] = ist[L.CYCLE]
     p = ist[L.PASSER]
-    if p >= 0 and ctype[p] == CMD_NONE and kickable(pos, p, ball, pr):
+    if p >= 0 and (only < 0 or p == only) and ctype[p] == CMD_NONE and kickable(pos, p, ball,
+                                                                                pr):
         if pr[L.UT_FOLLOW_THROUGH] > 0.0:
             _keeper_pass(p, ist[L.PASS_TARGET], n, m, pos, vel, body, ist, mates, pr, ctype,
                          carg1, carg2)
@@ -89,7 +97,10 @@ def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, 
             pass_ball(p, ist[L.PASS_TARGET], pos, vel, body, ctype, carg1, carg2, ball, pr)
         any_decider = True
     if pr[L.UT_INTERCEPT] > 0.0:
-        _ut_keepers_without_ball(pos, vel, body, ist, n, m, pr, ctype, carg1, carg2)
+        if only < 0:
+            _ut_keepers_without_ball(pos, vel, body, ist, n, m, pr, ctype, carg1, carg2)
+        elif ctype[only] == CMD_NONE and ist[dec + only] != 1:
+            _ut_keeper_without_ball(only, pos, vel, body, n, m, pr, ctype, carg1, carg2)
         return
     chaser = -1
     fx = pos[ball, 0]  # where the next pass will come from
@@ -140,7 +151,7 @@ def _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2):
     ball = n + m
     fastest, _ = ut_fastest_to_ball(0, n, i, pos, vel, body, ball, pr)
     if fastest == i:
-        ut_intercept(i, KEEPER_SIDE, pos, vel, body, ctype, carg1, carg2, ball, pr)
+        ut_intercept(i, KEEPER_SIDE, n, pos, vel, body, ctype, carg1, carg2, ball, pr)
         return
     c = 101 if fastest < 0 else ut_cycles_to_ball(fastest, pos, vel, body, ball, pr)
     fx, fy = ut_ball_after(c, pos, vel, ball, pr)
@@ -165,10 +176,15 @@ def most_open_keeper(pos, n, m, exclude):
 
 
 @njit(cache=True)
-def _taker_commands_view(pos, vel, body, n, m, pr, ctype, carg1, carg2):
-    """Commands of all takers (module docstring) as one world view has them."""
+def _taker_commands_view(pos, vel, body, n, m, pr, ctype, carg1, carg2, only):
+    """Commands of the takers (module docstring) as one world view has them: every taker's
+    (only < 0) or, for the UT takers (whose commands do not depend on each other's), just
+    taker ``only``'s."""
     if pr[L.UT_TAKERS] > 0.0:
-        _ut_taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
+        if only < 0:
+            _ut_taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2)
+        else:
+            _ut_taker(only, pos, vel, body, n, m, pr, ctype, carg1, carg2)
         return
     ball = n + m
     order = np.empty(m, dtype=np.int64)
@@ -210,7 +226,7 @@ def _taker_commands_view(pos, vel, body, n, m, pr, ctype, carg1, carg2):
                                carg2, pr, TAKER_TURN_AT_HELD_BALL):
                 face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
         else:
-            _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball)
+            _taker_intercept(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball)
 
 
 @njit(cache=True)
@@ -225,10 +241,10 @@ def _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
 
 
 @njit(cache=True)
-def _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball):
-    """intercept(false) by taker j."""
+def _taker_intercept(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
+    """intercept(false) by taker j (n keepers)."""
     if pr[L.UT_INTERCEPT] > 0.0:
-        ut_intercept(j, TAKER_SIDE, pos, vel, body, ctype, carg1, carg2, ball, pr)
+        ut_intercept(j, TAKER_SIDE, n, pos, vel, body, ctype, carg1, carg2, ball, pr)
     else:
         t, x, y = intercept(j, pos, vel, body, ball, pr)
         if not go_to_point(j, x, y, 0.3, pos, vel, body, ctype, carg1, carg2, pr):
@@ -280,7 +296,7 @@ def _ut_taker(j, pos, vel, body, n, m, pr, ctype, carg1, carg2):
                            carg2, pr, TAKER_TURN_AT_HELD_BALL):
             face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
     else:
-        _taker_intercept(j, pos, vel, body, pr, ctype, carg1, carg2, ball)
+        _taker_intercept(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball)
 
 
 @njit(cache=True)
@@ -290,7 +306,7 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
     on i's view. With full-state perception every view is the truth: one run."""
     if pr[L.PERCEPTION] == L.PERCEPTION_FULL:
         _keeper_commands_view(wpos[0], wvel[0], wbody[0], ist, actions, n, m, pr, ctype, carg1,
-                              carg2)
+                              carg2, -1)
         return
     p = n + m
     ist0 = ist.copy()
@@ -301,11 +317,13 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
     a1 = np.zeros(p)
     a2 = np.zeros(p)
     for i in range(n):
+        only = i if pr[L.UT_INTERCEPT] > 0.0 else -1
         ist[:] = ist0
         c[:] = 0
         a1[:] = 0.0
         a2[:] = 0.0
-        _keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, actions, n, m, pr, c, a1, a2)
+        _keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, actions, n, m, pr, c, a1, a2,
+                              only)
         ctype[i] = c[i]
         carg1[i] = a1[i]
         carg2[i] = a2[i]
@@ -325,7 +343,7 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
 def taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2):
     """Commands of all takers, each from its own world model (one run if full-state)."""
     if pr[L.PERCEPTION] == L.PERCEPTION_FULL:
-        _taker_commands_view(wpos[n], wvel[n], wbody[n], n, m, pr, ctype, carg1, carg2)
+        _taker_commands_view(wpos[n], wvel[n], wbody[n], n, m, pr, ctype, carg1, carg2, -1)
         return
     p = n + m
     c = np.zeros(p, dtype=np.int64)
@@ -335,7 +353,7 @@ def taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2):
         c[:] = 0
         a1[:] = 0.0
         a2[:] = 0.0
-        _taker_commands_view(wpos[j], wvel[j], wbody[j], n, m, pr, c, a1, a2)
+        _taker_commands_view(wpos[j], wvel[j], wbody[j], n, m, pr, c, a1, a2, j)
         ctype[j] = c[j]
         carg1[j] = a1[j]
         carg2[j] = a2[j]

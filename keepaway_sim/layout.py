@@ -71,7 +71,8 @@ TAKER_RUSH_HELD_BALL = 53
 PERCEPTION = 54
 SEE_NOISE_OFF = 55        # = cycle_noise_size: where a cycle's see uniforms start
 RESET_SEE_NOISE_OFF = 56  # = reset_noise_size: where a reset's see uniforms start
-N_PARAMS = 57
+UT_INTERCEPT_CLOSE = 57
+N_PARAMS = 58
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

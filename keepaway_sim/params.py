@@ -186,11 +186,21 @@ class KeepawayParams:
     """Takers as KeepawayPlayer::taker: markers mark the keeper with the fewest takers in the
     pass-lane cone from the fastest keeper (BasicPlayer::markMostOpenOpponent); no run at a
     held ball. False: mark the keeper farthest from any taker; run at a ball a keeper holds."""
+    ut_intercept_close: bool = True
+    """Within 3 cycles of the ball, intercept by BasicPlayer::interceptClose (intercept(false)
+    passes it to predictCommandToInterceptBall, which takes it below 3 cycles): one dash to the
+    body line's meeting point with a circle of player + ball + margin/6 around the ball's next
+    position, at once with an opponent within 3 m; else turns, a collision or a stop that keep
+    the ball within reach. False: predictCommandToInterceptBall's move only."""
     taker_rush_held_ball: bool = True
-    """Not UT: a taker runs at a ball a keeper controls (moveToPos tolerating 30 degrees) instead
-    of intercepting it. With the UT takers' interception of a held ball and no interceptClose or
-    perception noise, takers here turn every cycle toward the held ball's predicted roll while
-    the hold flips it to the other side: nobody ever takes the ball. Off: as KeepawayPlayer."""
+    """Not UT: a taker runs at a ball a keeper controls (moveToPos tolerating 30 degrees)
+    instead of intercepting it. KeepawayPlayer::taker intercepts (intercept(false)) whatever a
+    keeper does; that is False, and it is not the default because it can freeze a game: with
+    a still ball held next to a keeper behind the taker, interceptClose and
+    predictCommandToMoveToPos send a backward dash, which server 19 (min_dash_power 0) turns
+    into nothing, and with every velocity zero no noise moves anyone again (server19, always
+    hold, perception "server": one of 16 games of seed 0 within 1,700 cycles; the real
+    server's episodes end, so something there breaks the tie that is not modelled here)."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85
@@ -224,8 +234,8 @@ class KeepawayParams:
                              f"{self.getopen_border!r}")
 
 
-UT_SKILL_SWITCHES = ("ut_pass", "ut_hold", "ut_move", "ut_intercept", "ut_follow_through",
-                     "ut_takers")
+UT_SKILL_SWITCHES = ("ut_pass", "ut_hold", "ut_move", "ut_intercept", "ut_intercept_close",
+                     "ut_follow_through", "ut_takers")
 """KeepawayParams switches of the UT skills (issue 11 item 5), for ablations."""
 
 

@@ -607,13 +607,174 @@ def ut_move_to_pos(i, tx, ty, when_turn, dist_back, pos, vel, body, ctype, carg1
         ut_dash_to_point(i, pos[i, 0], pos[i, 1], 1, pos, vel, body, ctype, carg1, carg2, pr)
 
 
-@njit(cache=True)
-def ut_intercept(i, side, pos, vel, body, ctype, carg1, carg2, n_players, pr):
-    """intercept(false) via predictCommandToInterceptBall: move to the first ball position player
-    i can reach, its moves simulated cycle by cycle (predictCommandToMoveToPos).
+CMD_ILLEGAL = -1              # UvA CMD_ILLEGAL: "no command" from a skill that cannot act
+CLOSE_BUFFER_RATIO = 1.0 / 6.0  # interceptClose: circle radius player + ball + margin / 6
+CLOSE_DASH_REACH = 0.95      # ... a one-dash interception must end within 0.95 kickable
+CLOSE_TURN_REACH = 0.8       # ... a turn (or a stop) must keep the ball within 0.8 kickable
+CLOSE_TURN_ANGLE = 25.0 * DEG  # ... angThreshold
+CLOSE_OPP_DIST = 3.0         # ... an opponent this close to the agent: take the dash at once
+CLOSE_STEPS = 3              # predictCommandToInterceptBall uses socClose below 3 cycles
 
-    Not modelled: interceptClose (UT's special 1-2 cycle approach, used when the ball is reached
-    in under 3 cycles) and the hysteresis toward the previous cycle's interception point.
+
+@njit(cache=True)
+def _turn_moment_to(tx, ty, cycles, px, py, vx, vy, b, pr):
+    """The moment turnBodyToPoint(target, cycles) sends (direction seen from the position
+    ``cycles`` ahead, compensated for the current speed)."""
+    qx = px
+    qy = py
+    qvx = vx
+    qvy = vy
+    for _ in range(cycles):
+        qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, b, pr)
+    return ut_angle_for_turn(norm_angle(math.atan2(ty - qy, tx - qx) - b),
+                             math.sqrt(vx * vx + vy * vy), pr)
+
+
+@njit(cache=True)
+def ut_collide_with_ball(i, side, pos, vel, body, ball, pr):
+    """collideWithBall: (CMD_TURN / CMD_DASH, arg) of a command after which the agent overlaps
+    the ball's next position (turn to the own frame's angle 0 first, else dashToPoint), else
+    (CMD_ILLEGAL, 0)."""
+    px = pos[i, 0]
+    py = pos[i, 1]
+    vx = vel[i, 0]
+    vy = vel[i, 1]
+    b = body[i]
+    bsp = math.sqrt(vel[ball, 0] ** 2 + vel[ball, 1] ** 2)
+    if math.sqrt((pos[ball, 0] - px) ** 2 + (pos[ball, 1] - py) ** 2) > (
+            bsp + pr[L.PLAYER_SPEED_MAX]):
+        return CMD_ILLEGAL, 0.0
+    bx, by = ut_ball_after(1, pos, vel, ball, pr)
+    sizes = pr[L.BALL_SIZE] + pr[L.PLAYER_SIZE]
+    a0 = 0.0 if side > 0.0 else math.pi
+    moment = _turn_moment_to(px + math.cos(a0), py + math.sin(a0), 1, px, py, vx, vy, b, pr)
+    qx, qy, _, _, _ = ut_turn_state(moment, px, py, vx, vy, b, pr)
+    if math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) < sizes:
+        return CMD_TURN, moment
+    power = ut_power_for_dash(bx - px, by - py, b, vx, vy, 1, pr)
+    qx, qy, _, _ = ut_dash_state(power, px, py, vx, vy, b, pr)
+    if math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) < sizes:
+        return CMD_DASH, power
+    return CMD_ILLEGAL, 0.0
+
+
+@njit(cache=True)
+def ut_intercept_close(i, side, opp_first, opp_count, pos, vel, body, ball, pr):
+    """interceptClose (BasicPlayer.cc, after CMU'99): (command type, arg) that brings the ball
+    within reach in one or two cycles, or (CMD_ILLEGAL, 0).
+
+    One dash: along the body line through the rolled-out position, to where it meets the
+    circle of radius player + ball + margin/6 around the ball's next position (the point
+    farther along the own frame's x first), or dashToPoint the ball; it must end within 0.95
+    kickable. With an opponent within 3 m of the agent that dash is taken at once; else a turn
+    to the own frame's angle 0 (dDesBody; the "far up front" case never applies in the region)
+    that keeps the ball within 0.8 kickable next cycle (or the cycle after a second turn) and
+    ends within 25 degrees of it, else a collision with the ball, else a stopping dash that
+    keeps it within 0.8 kickable, else that turn, else the dash. A ball farther than
+    3 player_speed_max + (1 + ball_decay) ball_speed_max + kickable: CMD_ILLEGAL (the UT
+    fall-backs of that case cannot apply at such a distance).
+    """
+    kick = pr[L.KICKABLE_DIST]
+    px = pos[i, 0]
+    py = pos[i, 1]
+    vx = vel[i, 0]
+    vy = vel[i, 1]
+    b = body[i]
+    far = (3.0 * pr[L.PLAYER_SPEED_MAX] + (1.0 + pr[L.BALL_DECAY]) * pr[L.BALL_SPEED_MAX]
+           + kick)
+    if math.sqrt((pos[ball, 0] - px) ** 2 + (pos[ball, 1] - py) ** 2) > far:
+        return CMD_ILLEGAL, 0.0
+    c_ct, c_arg = ut_collide_with_ball(i, side, pos, vel, body, ball, pr)
+    a_des = 0.0 if side > 0.0 else math.pi  # dDesBody = 0 in the agent's own frame
+    ang_turn = norm_angle(a_des - b)
+    dopp = 1e18
+    for j in range(opp_first, opp_first + opp_count):
+        dopp = min(dopp, math.sqrt((pos[j, 0] - px) ** 2 + (pos[j, 1] - py) ** 2))
+    opp_close = dopp < CLOSE_OPP_DIST
+    q1x, q1y, _, _ = ut_dash_state(0.0, px, py, vx, vy, b, pr)
+    b1x, b1y = ut_ball_after(1, pos, vel, ball, pr)
+    b2x, b2y = ut_ball_after(2, pos, vel, ball, pr)
+    # one dash: the body line through the rolled-out position against the ball's circle
+    d_ct = CMD_ILLEGAL
+    d_arg = 0.0
+    cb = math.cos(b)
+    sb = math.sin(b)
+    r = pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE] + pr[L.KICKABLE_MARGIN] * CLOSE_BUFFER_RATIO
+    ox = q1x - b1x
+    oy = q1y - b1y
+    half_b = cb * ox + sb * oy
+    disc = half_b * half_b - (ox * ox + oy * oy - r * r)
+    if disc >= 0.0:
+        root = math.sqrt(disc)
+        t1 = -half_b + root
+        t2 = -half_b - root
+        s1x = q1x + t1 * cb
+        s1y = q1y + t1 * sb
+        s2x = q1x + t2 * cb
+        s2y = q1y + t2 * sb
+        # UvA's abcFormula puts the larger own-frame x first (y on a vertical line); a
+        # tangent gives one point and leaves the second at the origin
+        if abs(cb) < EPS:
+            swap = side * s2y > side * s1y
+        else:
+            swap = side * s2x > side * s1x
+        if swap:
+            s1x, s2x = s2x, s1x
+            s1y, s2y = s2y, s1y
+        if abs(disc) < EPS:
+            s2x = 0.0
+            s2y = 0.0
+        for k in range(2):
+            sx = s1x if k == 0 else s2x
+            sy = s1y if k == 0 else s2y
+            power = ut_power_for_dash(sx - px, sy - py, b, vx, vy, 1, pr)
+            qx, qy, _, _ = ut_dash_state(float(int(power)), px, py, vx, vy, b, pr)
+            if math.sqrt((qx - b1x) ** 2 + (qy - b1y) ** 2) < CLOSE_DASH_REACH * kick:
+                d_ct = CMD_DASH
+                d_arg = power
+                break
+    if d_ct == CMD_ILLEGAL:
+        power = ut_power_for_dash(b1x - px, b1y - py, b, vx, vy, 1, pr)
+        qx, qy, _, _ = ut_dash_state(power, px, py, vx, vy, b, pr)
+        if math.sqrt((qx - b1x) ** 2 + (qy - b1y) ** 2) < CLOSE_DASH_REACH * kick:
+            d_ct = CMD_DASH
+            d_arg = power
+    if opp_close and d_ct != CMD_ILLEGAL:
+        return d_ct, d_arg
+    # a turn to the desired heading, checked after one and after two turns
+    t_ct = CMD_ILLEGAL
+    moment = _turn_moment_to(q1x + math.cos(a_des), q1y + math.sin(a_des), 1, px, py, vx, vy, b,
+                             pr)
+    tx, ty, tvx, tvy, tb = ut_turn_state(moment, px, py, vx, vy, b, pr)
+    if math.sqrt((tx - b1x) ** 2 + (ty - b1y) ** 2) < CLOSE_TURN_REACH * kick:
+        t_ct = CMD_TURN
+        if abs(norm_angle(a_des - tb)) < CLOSE_TURN_ANGLE:
+            return CMD_TURN, moment
+    m2 = ut_angle_for_turn(norm_angle(a_des - tb), math.sqrt(tvx * tvx + tvy * tvy), pr)
+    tx, ty, tvx, tvy, tb = ut_turn_state(m2, tx, ty, tvx, tvy, tb, pr)
+    if math.sqrt((tx - b2x) ** 2 + (ty - b2y) ** 2) < CLOSE_TURN_REACH * kick:
+        t_ct = CMD_TURN
+        if abs(norm_angle(a_des - tb)) < CLOSE_TURN_ANGLE:
+            return CMD_TURN, moment
+    if c_ct != CMD_ILLEGAL and abs(ang_turn) > CLOSE_TURN_ANGLE:
+        return c_ct, c_arg
+    if abs(ang_turn) > CLOSE_TURN_ANGLE:
+        power = ut_power_for_dash(0.0, 0.0, b, vx, vy, 1, pr)  # dashToPoint(own position): stop
+        qx, qy, _, _ = ut_dash_state(power, px, py, vx, vy, b, pr)
+        if math.sqrt((qx - b2x) ** 2 + (qy - b2y) ** 2) < CLOSE_TURN_REACH * kick:
+            return CMD_DASH, power
+    if t_ct != CMD_ILLEGAL:
+        return CMD_TURN, moment
+    return d_ct, d_arg
+
+
+@njit(cache=True)
+def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr):
+    """intercept(false): interceptClose, then predictCommandToInterceptBall: move to the first
+    ball position player i can reach, its moves simulated cycle by cycle
+    (predictCommandToMoveToPos); below 3 cycles the interceptClose command, if it has one
+    (KeepawayParams.ut_intercept_close). n: the number of keepers (i's opponents: the other
+    team). Not modelled: the hysteresis toward the previous cycle's interception point.
     Returns the interception cycles.
     """
     ball = n_players
@@ -648,6 +809,16 @@ def ut_intercept(i, side, pos, vel, body, ctype, carg1, carg2, n_players, pr):
             first = t
             break  # without the old-point hysteresis the first reachable point is chosen
         t += 1
+    if first < CLOSE_STEPS and pr[L.UT_INTERCEPT_CLOSE] > 0.0:
+        if i < n:
+            cct, carg = ut_intercept_close(i, side, n, n_players - n, pos, vel, body, ball, pr)
+        else:
+            cct, carg = ut_intercept_close(i, side, 0, n, pos, vel, body, ball, pr)
+        if cct != CMD_ILLEGAL:
+            ctype[i] = cct
+            carg1[i] = carg
+            carg2[i] = 0.0
+            return first
     bx, by = ut_ball_after(first, pos, vel, ball, pr)
     qx = pos[i, 0]
     qy = pos[i, 1]

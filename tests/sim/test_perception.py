@@ -188,3 +188,58 @@ def test_see_phases_are_drawn_once_per_game():
 def test_unknown_perception_mode_is_rejected():
     with pytest.raises(ValueError, match="perception"):
         KeepawayParams(perception="telepathy")
+
+
+def _all_views(wm, ist, acts, n, m, pr, ct, a1, a2):
+    """Reference for keeper_commands / taker_commands with world models: every view computes
+    every player's command (only = -1) and the viewer's is kept."""
+    from keepaway_sim import behaviour as B
+
+    wpos, wvel, wbody = wm[:3]
+    ist0 = ist.copy()
+    passer, target = ist0[L.PASSER], ist0[L.PASS_TARGET]
+    last = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        ist[:] = ist0
+        c, b1, b2 = np.zeros(n + m, dtype=np.int64), np.zeros(n + m), np.zeros(n + m)
+        B._keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, acts, n, m, pr, c, b1, b2, -1)
+        ct[i], a1[i], a2[i] = c[i], b1[i], b2[i]
+        last[i] = ist[L.LAST_DEC + i]
+        if ist[L.PASSER] == i and (ist0[L.PASSER] != i or ist[L.PASS_TARGET] != target):
+            passer, target = i, ist[L.PASS_TARGET]
+    ist[:] = ist0
+    ist[L.LAST_DEC:L.LAST_DEC + n] = last
+    ist[L.PASSER], ist[L.PASS_TARGET] = passer, target
+    for j in range(n, n + m):
+        c, b1, b2 = np.zeros(n + m, dtype=np.int64), np.zeros(n + m), np.zeros(n + m)
+        B._taker_commands_view(wpos[j], wvel[j], wbody[j], n, m, pr, c, b1, b2, -1)
+        ct[j], a1[j], a2[j] = c[j], b1[j], b2[j]
+
+
+def test_each_view_computes_only_its_players_command_with_the_same_result():
+    # the kernel runs only the viewer's logic in its own world model; running every player's
+    # logic in every view and keeping the viewer's must give the same commands and bookkeeping
+    from keepaway_sim import behaviour as B
+    from keepaway_sim.policies import make_policy
+
+    task = TaskConfig(4, 3, 20.0, "server19")  # 3 takers: the third marks
+    game = KeepawayGame(task, seed=5, behaviour=SERVER)
+    pol = make_policy("random", task, seed=5)
+    n, m, pr = 4, 3, game._pr
+    checked = passes = 0
+    for _ in range(400):
+        acts = np.full(n, -1, dtype=np.int64)
+        for k in game.deciding_keepers():
+            acts[k] = pol(game.state(k))
+            passes += int(acts[k] > 0)
+        got, want = [(game._ist.copy(), np.zeros(n + m, dtype=np.int64), np.zeros(n + m),
+                      np.zeros(n + m)) for _ in range(2)]
+        B.keeper_commands(*game._wm[:4], got[0], acts, n, m, pr, *got[1:])
+        B.taker_commands(*game._wm[:4], n, m, pr, *got[1:])
+        _all_views(game._wm, want[0], acts, n, m, pr, *want[1:])
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
+        checked += 1
+        if game.step({k: int(acts[k]) for k in game.deciding_keepers()}).done:
+            game.reset()
+    assert checked == 400 and passes > 5

@@ -281,7 +281,7 @@ def test_ut_intercept_meets_a_rolling_ball_one_cycle_later_than_steady_speed():
     pr, pos, vel, body, ct, a1, a2 = _ut_world(
         [[0.0, 0.0], [9.0, 9.0], [9.0, -9.0], [-9.0, 9.0], [-9.0, 8.0], [10.0, 0.0]])
     vel[5] = (-1.0, 0.0)
-    t = S.ut_intercept(0, S.KEEPER_SIDE, pos, vel, body, ct, a1, a2, 5, pr)
+    t = S.ut_intercept(0, S.KEEPER_SIDE, 3, pos, vel, body, ct, a1, a2, 5, pr)
     assert t == 6
     assert ct[0] == CMD_DASH and a1[0] == pytest.approx(100.0)
     t_simple, _, _ = intercept(0, pos, vel, body, 5, pr)
@@ -367,3 +367,64 @@ def test_ut_skills_are_deterministic_and_differ_from_the_simple_ones():
     a = run(KeepawayParams())
     np.testing.assert_array_equal(a, run(KeepawayParams()))
     assert not np.array_equal(a, run(simple_skills()))
+
+
+def _close_world(keeper_at):
+    """Keeper 0 at the origin facing north; ball 1.6 m north rolling 0.6 m/cycle at it (1.0 m
+    away next cycle, 0.436 m the one after: not kickable now, reached within 3 cycles)."""
+    return _ut_world([keeper_at, [9.0, -9.0], [9.0, 9.0], [-9.0, -9.0], [-9.0, 9.0], [0.0, 1.6]],
+                     body=[np.pi / 2, 0.0, 0.0, 0.0, 0.0],
+                     vel=[[0, 0], [0, 0], [0, 0], [0, 0], [0, 0], [0.0, -0.6]])
+
+
+def test_intercept_close_turns_to_the_own_frame_heading_when_the_ball_comes_anyway():
+    # interceptClose: one turn to angle 0 (east) at rest is -90 degrees; after a second (null)
+    # turn the ball is 0.436 m away (< 0.8 kickable) and the body within 25 degrees of east:
+    # the turn is sent. predictCommandToInterceptBall alone dashes at the ball.
+    pr, pos, vel, body, ct, a1, a2 = _close_world([0.0, 0.0])
+    assert S.ut_intercept(0, S.KEEPER_SIDE, 3, pos, vel, body, ct, a1, a2, 5, pr) == 1
+    assert ct[0] == CMD_TURN and a1[0] == pytest.approx(-90.0)
+    pr[L.UT_INTERCEPT_CLOSE] = 0.0
+    ct[:] = 0
+    S.ut_intercept(0, S.KEEPER_SIDE, 3, pos, vel, body, ct, a1, a2, 5, pr)
+    assert ct[0] == CMD_DASH
+
+
+def test_intercept_close_dashes_at_once_with_an_opponent_within_3_m():
+    # the same scene seen by taker 3 (its own frame is mirrored: angle 0 points west). Keepers
+    # far: it turns +90 degrees. A keeper 2.5 m away: the one dash to the body line's meeting
+    # point with the 0.502 m circle around the ball's next position, the one nearer in the
+    # taker's frame (y = 1.0 - 0.502), power 0.498 / 0.006
+    pr, pos, vel, body, ct, a1, a2 = _close_world([0.0, 0.0])
+    pos[[0, 3]] = pos[[3, 0]]
+    body[[0, 3]] = body[[3, 0]]
+    assert S.ut_intercept(3, S.TAKER_SIDE, 3, pos, vel, body, ct, a1, a2, 5, pr) == 1
+    assert ct[3] == CMD_TURN and a1[3] == pytest.approx(90.0)
+    pos[0] = (0.0, 2.5)
+    ct[:] = 0
+    S.ut_intercept(3, S.TAKER_SIDE, 3, pos, vel, body, ct, a1, a2, 5, pr)
+    r = 0.3 + 0.085 + 0.7 / 6
+    assert ct[3] == CMD_DASH and a1[3] == pytest.approx((1.0 - r) / 0.006)
+
+
+def test_ut_takers_dash_backwards_at_a_held_ball_behind_them():
+    # UT takers (taker_rush_held_ball off) intercept a held ball: the ball 1.4 m behind the
+    # taker, its keeper next to it: interceptClose sends a full backward dash (server 19 clips
+    # it to nothing: KeepawayParams.taker_rush_held_ball); the stand-in turns toward the ball
+    from keepaway_sim.behaviour import taker_commands
+
+    task = TaskConfig(3, 2, 20.0, "server19")
+    pos = np.array([[-1.8, 0.4], [9.0, -9.0], [9.0, 9.0], [0.0, 0.0], [5.0, 5.0],
+                    [-1.4, 0.0]])
+    vel = np.zeros_like(pos)
+    body = np.zeros(5)
+    wm = make_world_model(3, 2)
+    copy_truth(pos, vel, body, 3, 2, *wm[:4])
+    for rush, expected in ((False, CMD_DASH), (True, CMD_TURN)):
+        pr = pack_params(task, keepaway=KeepawayParams(taker_rush_held_ball=rush), noise=False)
+        ct, c1, c2 = np.zeros(5, dtype=np.int64), np.zeros(5), np.zeros(5)
+        taker_commands(*wm[:4], 3, 2, pr, ct, c1, c2)
+        assert ct[3] == expected
+        if expected == CMD_DASH:
+            assert c1[3] == pytest.approx(-100.0)
+
