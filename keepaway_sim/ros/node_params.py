@@ -354,18 +354,67 @@ def explicit_flags(parser: argparse.ArgumentParser, argv: list[str]) -> dict[str
     return vars(parser.parse_args(argv))
 
 
+def params_file_paths(argv: list[str]) -> list[str]:
+    """The `--params-file FILE` arguments of argv's --ros-args sections."""
+    out, ros = [], False
+    args = iter(argv)
+    for a in args:
+        if a == "--ros-args":
+            ros = True
+        elif a == "--":
+            ros = False
+        elif ros and a == "--params-file":
+            out.append(next(args, ""))
+    return out
+
+
+def name_in_params_files(name_of: Callable[[Any], str], cls, rules: dict[str, Rule],
+                         explicit: dict[str, Any], argv: list[str],
+                         kinds: dict[str, str] | None = None) -> str | None:
+    """The node name a parameter file gives a node named by its settings: its one section
+    /NAME whose own values name the node NAME (`ros2 param dump /keeper_1` holds agent:
+    keeper_1). None if no section, or several, do."""
+    import yaml
+    fields = {f.name: f for f in fields_of(cls, rules, kinds)}
+    found = set()
+    for path in params_file_paths(argv):
+        try:
+            with open(path) as f:
+                doc = yaml.safe_load(f)
+        except (OSError, yaml.YAMLError):
+            continue  # rcl reports an unreadable file itself
+        for key, section in (doc or {}).items() if isinstance(doc, dict) else ():
+            name = str(key).removeprefix("/")
+            values = section.get("ros__parameters") if isinstance(section, dict) else None
+            if "*" in name or "/" in name or not isinstance(values, dict):
+                continue  # wildcards and namespaces: not a name of ours
+            try:
+                own = {k: from_ros(v, fields[k].kind, fields[k].rule, fields[k].optional)
+                       for k, v in values.items() if k in fields}
+                if name_of(cls(**{**own, **explicit})) == name:
+                    found.add(name)
+            except (TypeError, ValueError, AttributeError):
+                continue
+    return found.pop() if len(found) == 1 else None
+
+
 def declare_config(make_node: Callable[[str], Any], name_of: Callable[[Any], str], cls,
                    rules: dict[str, Rule], explicit: dict[str, Any], check=None,
-                   kinds: dict[str, str] | None = None, defaults: dict[str, Any] | None = None):
+                   kinds: dict[str, str] | None = None, defaults: dict[str, Any] | None = None,
+                   argv: list[str] | None = None):
     """(node, NodeParams): make_node(name) -> Node, named name_of(config). `defaults` replace
     the dataclass's where its default stands for a value chosen at start (e.g. a file name), so
     the parameter says which.
 
-    The first name comes from the flags and defaults; when a parameter changes it (e.g. a
-    keeper's agent set with -p), the node is made again under that name, so name and settings
-    agree."""
+    The first name comes from the flags and defaults, or from a --params-file in argv (the
+    node's command line) whose one section names the node by its own values (a dump of
+    /keeper_1 loads into a keeper started without --agent); when a parameter changes it (e.g.
+    a keeper's agent set with -p), the node is made again under that name, so name and
+    settings agree."""
     try:
         first = name_of(cls(**explicit))
+        if argv:
+            first = name_in_params_files(name_of, cls, rules, explicit, argv, kinds) or first
     except (TypeError, ValueError) as e:
         raise ConfigError(str(e)) from None
     node = make_node(first)

@@ -266,6 +266,10 @@ class SimulatorNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, run the game until its stop condition or a signal, print a summary."""
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
+    # while this node starts must end it too (its orphan would not know who started it)
+    end_with_ros2_parent()
     flags = parse_flags(argv)
     import rclpy
     from rclpy.node import Node
@@ -289,8 +293,6 @@ def main(argv: list[str] | None = None) -> int:
     loop = SimLoop(sim)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, loop.request_stop)
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     try:
         summary = loop.run()
     except NotConnected as e:

@@ -500,6 +500,10 @@ class KeeperNode:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the keeper until SIGINT/SIGTERM (or the simulator is gone longer than
     --simulator-timeout: exit 1), then save its checkpoint; shutdown is bounded."""
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
+    # while this node starts must end it too (its orphan would not know who started it)
+    end_with_ros2_parent()
     flags = parse_flags(argv)
     import rclpy
     from rclpy.node import Node
@@ -509,11 +513,11 @@ def main(argv: list[str] | None = None) -> int:
     from keepaway_sim.ros.wait_loop import WaitLoop
 
     use_fast_dds_profile()
-    rclpy.init(args=sys.argv if argv is None else ["keeper", *argv],
-               signal_handler_options=SignalHandlerOptions.NO)
+    ros_argv = sys.argv if argv is None else ["keeper", *argv]
+    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
     try:
         node, params = declare_config(Node, lambda c: c.agent, KeeperConfig, RULES, flags,
-                                      check_config)
+                                      check_config, argv=ros_argv)
         try:
             parts = build_actor_parts(params.config)
         except (ValueError, OSError) as e:
@@ -528,8 +532,6 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     rep = keeper.actor.representation
     origin = (f" from checkpoint {keeper.cfg.checkpoint} (weights sha256 {weights_digest(rep)})"
               if keeper.cfg.checkpoint and rep is not None else "")

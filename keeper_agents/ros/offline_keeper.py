@@ -323,6 +323,10 @@ class OfflineKeeperNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: collect until the end, train, write the checkpoint; 1 if training failed."""
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
+    # while this node starts must end it too (its orphan would not know who started it)
+    end_with_ros2_parent()
     flags, force = parse_flags(argv)
 
     def say(text: str) -> None:
@@ -337,11 +341,11 @@ def main(argv: list[str] | None = None) -> int:
     from keepaway_sim.ros.wait_loop import WaitLoop
 
     use_fast_dds_profile()
-    rclpy.init(args=sys.argv if argv is None else ["offline_keeper", *argv],
-               signal_handler_options=SignalHandlerOptions.NO)
+    ros_argv = sys.argv if argv is None else ["offline_keeper", *argv]
+    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
     try:
         node, params = declare_config(Node, node_name, OfflineConfig, RULES, flags,
-                                      lambda c: check_run(c, force), KINDS)
+                                      lambda c: check_run(c, force), KINDS, argv=ros_argv)
     except ConfigError as e:
         rclpy.try_shutdown()
         fail("offline_keeper", e)
@@ -351,8 +355,6 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     say(f"collecting {', '.join(keeper.topics)} for {cfg.method} -> {cfg.target}")
     try:
         while not stop and keeper.done is None:

@@ -80,12 +80,10 @@ def test_launch_ends_with_the_simulator(ros2, ros2_procs, tmp_path):
     assert "simulator: 3 episodes" in result.stdout + result.stderr
 
 
-@pytest.mark.xfail(strict=False, reason="intermittent: failed in 2 of about 5 runs (once in the "
-                   "pre-submission CI dry run) with the nodes started and no cause found yet; "
-                   "issue 12 stays open for it")
 def test_nodes_end_when_launch_is_killed_by_sigterm(ros2, ros2_procs, tmp_path):
     """launch dies on SIGTERM leaving its children (its own log says so); keepaway's nodes end
-    with their `ros2` parent all the same."""
+    with their `ros2` parent all the same, also when it dies while they start (here: as soon as
+    they are listed, before the keepers' warm-up is over)."""
     launch = ros2_procs.start("launch", *LAUNCH, "mode:=realtime", "hours:=1000",
                               "policy:=hand_coded", f"out:={tmp_path / 'run'}")
     nodes = ["/keepaway_simulator", "/keeper_0", "/keeper_1", "/keeper_2"]

@@ -182,3 +182,30 @@ def test_the_physics_preset_is_a_read_only_choice(make_node):
     assert not r.successful and "read-only" in r.reason
     with pytest.raises(ConfigError, match="must be one of server19, v9"):
         sim_params(make_node("-p", "physics:=v12"))
+
+
+def test_a_dump_names_the_node_it_was_taken_from(tmp_path):
+    """`ros2 param dump /keeper_1` loads into a keeper started without --agent: the file's one
+    section whose own values name the node gives the name; several such sections, none."""
+    from keeper_agents.ros.keeper_node import RULES as K, KeeperConfig
+    import rclpy
+    from rclpy.node import Node
+    dump = tmp_path / "keeper_1.yaml"
+    dump.write_text("/keeper_1:\n  ros__parameters:\n    agent: keeper_1\n    seed: 4\n"
+                    "/keeper_2:\n  ros__parameters:\n    agent: keeper_9\n"
+                    "/**:\n  ros__parameters:\n    learn: false\n")
+    both = tmp_path / "both.yaml"
+    both.write_text("/keeper_1:\n  ros__parameters:\n    agent: keeper_1\n"
+                    "/keeper_2:\n  ros__parameters:\n    agent: keeper_2\n")
+    for path, name, seed, learn in ((dump, "keeper_1", 4, False), (both, "keeper_0", 0, True)):
+        argv = ["keeper", "--ros-args", "--params-file", str(path)]
+        context = rclpy.Context()
+        rclpy.init(context=context, args=argv)
+        try:
+            node, params = declare_config(lambda n: Node(n, context=context), lambda c: c.agent,
+                                          KeeperConfig, K, {}, argv=argv)
+            assert node.get_name() == name and params.config.agent == name
+            assert (params.config.seed, params.config.learn) == (seed, learn)
+            node.destroy_node()
+        finally:
+            context.try_shutdown()

@@ -229,6 +229,10 @@ def default_output() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: record until SIGINT/SIGTERM, then close the bag and list what it holds."""
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
+    # while this node starts must end it too (its orphan would not know who started it)
+    end_with_ros2_parent()
     flags = parse_flags(argv)
     import rclpy
     from rclpy.node import Node
@@ -266,8 +270,6 @@ def main(argv: list[str] | None = None) -> int:
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     rec.node.get_logger().info(f"recording to {path}")
     last_look = -math.inf
     try:

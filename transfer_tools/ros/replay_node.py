@@ -330,6 +330,10 @@ def rclpy_seconds(seconds: float):
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: replay the bag; 0 at its end, 1 for a bad bag, 130 if interrupted."""
+    from keepaway_sim.ros.processes import end_with_ros2_parent
+    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
+    # while this node starts must end it too (its orphan would not know who started it)
+    end_with_ros2_parent()
     flags = parse_flags(argv)
 
     def say(text: str) -> None:
@@ -382,8 +386,6 @@ def main(argv: list[str] | None = None) -> int:
     replay = Replay(rn, loop, say)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, replay.request_stop)
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    end_with_ros2_parent()  # real `ros2 run`/`ros2 launch` forward no SIGTERM
     pace = "as fast as possible" if cfg.fast else f"at {cfg.rate:g}x the recorded pace"
     say(f"{plan.reader.path}: {plan.total} messages on {len(plan.topics)} topics, {pace}"
         + (", looping" if cfg.loop else ""))
