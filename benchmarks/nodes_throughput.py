@@ -26,11 +26,14 @@ STATS = re.compile(r"(keeper_\d): (\d+) states, (\d+) decisions, decide (\d+) us
 
 
 def start(module: str, *args: str, log: Path, pipe: bool = False,
-          env: dict | None = None) -> subprocess.Popen:
+          code: str | None = None) -> subprocess.Popen:
+    """`python -m module` of this tree, or of the source tree `code`. `-m` puts the working
+    directory first on sys.path (before PYTHONPATH): a tree's processes run in that tree."""
+    env = None if code is None else {**os.environ, "PYTHONPATH": code}
     with open(log, "wb") as f:
         return subprocess.Popen([sys.executable, "-m", module, *args], stderr=f,
                                 stdout=subprocess.PIPE if pipe else f, text=pipe or None,
-                                env=env)
+                                env=env, cwd=code)
 
 
 def stop(proc: subprocess.Popen) -> None:
@@ -48,18 +51,17 @@ def run(tmp: Path, sim_args: list[str], keeper_args: list[str], record: bool,
     """One simulator run against three keeper processes (and the recorder); its figures.
     code: a source tree to run instead of this one (PYTHONPATH), e.g. the code before a change."""
     procs = []
-    env = None if code is None else {**os.environ, "PYTHONPATH": code}
     bag = tmp / f"b{time.monotonic_ns()}.mcap"
     try:
         if record:
             procs.append(start("transfer_tools.ros.recorder_node", "-o", str(bag),
-                               log=tmp / "recorder.log", env=env))
+                               log=tmp / "recorder.log", code=code))
         for k in range(3):
             procs.append(start("keeper_agents.ros.keeper_node", "--agent", f"keeper_{k}",
                                "--no-save-on-exit", "--min-subscribers", "2" if record else "1",
-                               *keeper_args, log=tmp / f"keeper_{k}.log", env=env))
+                               *keeper_args, log=tmp / f"keeper_{k}.log", code=code))
         sim = start("keepaway_sim.ros.simulator_node", "--json", "--min-subscribers",
-                    "2" if record else "1", *sim_args, log=tmp / "sim.log", pipe=True, env=env)
+                    "2" if record else "1", *sim_args, log=tmp / "sim.log", pipe=True, code=code)
         out, _ = sim.communicate(timeout=3600)
         end = json.loads(out.strip().splitlines()[-1])
     finally:
