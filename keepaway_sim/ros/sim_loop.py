@@ -248,7 +248,7 @@ class SimLoop:
         t0 = time.perf_counter()
         while not self.stop:  # at least one look, so a late tick still takes what is ready
             left = start + self.sim.cfg.cycle_ms / 1000.0 - time.perf_counter()
-            self.wait.spin_once(max(0.0, left))
+            self.wait.spin_once(min(max(0.0, left), MAX_WAIT_S))  # a signal waits no longer
             if left <= 0:
                 break
         self.t_wait += time.perf_counter() - t0
@@ -290,6 +290,7 @@ def warm_up(task, noise: bool) -> None:
 
 
 CYCLES_PER_HOUR = 36_000
+MAX_WAIT_S = 0.2  # longest single wait: Ctrl-C (a Python handler) acts after it, not a cycle_ms
 
 
 class NotConnected(RuntimeError):
