@@ -43,3 +43,7 @@
     # after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done
     # [read-only]
     shutdown_timeout_s: 45.0
+    # start even though checkpoint_out exists (an earlier result, replaced at the first save);
+    # without it that is refused, unless it is the --checkpoint started from (continuing)
+    # [read-only]
+    force: false

@@ -27,10 +27,13 @@ ARGUMENTS = [
     ("episodes", "--episodes", "0", "stop after N episodes (this or hours must be > 0)"),
     ("hours", "--hours", "0.0", "stop after H simulated hours"),
     ("decision_timeout", "--decision-timeout", "1.0", "lockstep: longest wait for a decision (s)"),
-    ("out", "--out", "", "run directory: checkpoints (and the bag); default runs/<UTC time>"),
+    ("out", "--out", "", "run directory: checkpoints (and the bag); default runs/<UTC time>; "
+     "one holding an earlier run is refused unless force:=true"),
 ]
-FLAGS = [  # (launch argument, bringup flag when true, flag when false, default, description)
+FLAGS = [  # (launch argument, bringup flag when true, flag when false ("": none), default, ...)
     ("noise", "--noise", "--no-noise", "true", "simulator noise"),
+    ("force", "--force", "", "false", "replace an earlier run in out (its bag, checkpoints and "
+     "logs are deleted first) and an existing bag:=PATH"),
 ]
 RECORD = ("record", "false", "record the run (bag in <out>, or at bag:=PATH)")
 BAG = ("bag", "", "where the recorder writes (default: bringup's, in the run directory)")
@@ -57,20 +60,33 @@ def bringup_argv(context) -> list[str]:
         if option and value != "":
             argv += [option, value]
     for name, on, off, _, _ in FLAGS:
-        argv.append(on if _true(LaunchConfiguration(name).perform(context)) else off)
+        flag = on if _true(LaunchConfiguration(name).perform(context)) else off
+        argv += [flag] if flag else []
     if _true(LaunchConfiguration(RECORD[0]).perform(context)):
         bag = LaunchConfiguration(BAG[0]).perform(context)
         argv += ["--record", bag] if bag else ["--record"]
     return argv
 
 
+def launch_spelling(message: str) -> str:
+    """A bringup error with its options named as this launch's arguments."""
+    import re
+    names = [(option, name) for name, option, _, _ in ARGUMENTS]
+    names += [(on, f"{name}:=true") for name, on, _, _, _ in FLAGS]
+    names += [("--record", BAG[0])]
+    for option, name in sorted(names, key=lambda o: -len(o[0])):
+        message = re.sub(rf"(?<![\w-]){re.escape(option)}(?![\w-])", name, message)
+    return message
+
+
 def _nodes(context):
     from keepaway_sim.ros import bringup
     argv = bringup_argv(context)
     try:
-        args = bringup.parse_args(argv, prog="keepaway.launch.py")
+        args = bringup.parse_args(argv, prog="keepaway.launch.py", spell=launch_spelling)
     except SystemExit as e:  # argparse printed what is wrong
         raise RuntimeError(f"invalid launch arguments (bringup {' '.join(argv)})") from e
+    bringup.prepare_out(args)  # force:=true: the earlier run's files go before any node starts
     sim, keepers, recorder = bringup.make_children(args)
     params_file = LaunchConfiguration(PARAMS_FILE[0]).perform(context)
     nodes = []

@@ -28,7 +28,8 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    from keepaway_sim.cli.args import Parser  # errors are one line: `prog: error: ...`
+    p = Parser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("--task", default="3v2", help="NvM (default %(default)s)")
     p.add_argument("--region-size", type=float, default=20.0)
     p.add_argument("--representation", "-r", default="cmac", help="keepers' representation")
@@ -42,7 +43,14 @@ def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
     p.add_argument("--decision-timeout", type=float, default=1.0, help="lockstep, s")
     p.add_argument("--record", nargs="?", const="", default=None, metavar="BAG",
                    help="record to BAG (default <out>/run.mcap)")
-    p.add_argument("--out", default="", help="run directory (default runs/<UTC time>)")
+    p.add_argument("--out", default="", help="run directory: bag, checkpoints/, logs/ (default "
+                   "runs/<UTC time>); one that already holds files (an earlier run) is refused "
+                   "unless --force")
+    p.add_argument("--force", action="store_true",
+                   help="replace an earlier run in --out (and an existing --record bag): its "
+                        "bag, checkpoints/keeper_*.npz and logs/*.log are deleted before the "
+                        "run starts; other files there are left alone. There is no resuming: "
+                        "a run directory holds one run")
     p.add_argument("--restarts", type=int, default=3, help="restarts per crashed keeper")
     p.add_argument("--checkpoint-every", type=int, default=50, metavar="N",
                    help="keepers write their checkpoint every N episodes; a restarted keeper "
@@ -54,11 +62,16 @@ def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
     return p
 
 
-def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namespace:
-    """Parse and check every option before anything starts: bringup's own numbers, then each
-    child's command line with that child's own parser (representation, parameters, policy,
-    task, timeouts...), so a bad option is one line at once, not futile restarts."""
+def parse_args(argv: list[str] | None, prog: str = "bringup",
+               spell=None) -> argparse.Namespace:
+    """Parse and check every option before anything starts: bringup's own numbers, the run's
+    outputs, then each child's command line with that child's own parser (representation,
+    parameters, policy, task, timeouts...), so a bad option is one line at once, not futile
+    restarts. `spell(message)`: the error as the caller's user spells options (the launch)."""
     p = build_parser(prog)
+    if spell is not None:
+        refuse = p.error
+        p.error = lambda message: refuse(spell(message))
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
     for name, low, strict in (("region_size", 0, True), ("hours", 0, False),
                               ("decision_timeout", 0, True), ("progress_every", 0, True)):
@@ -78,10 +91,54 @@ def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namesp
     args.out = Path(args.out or time.strftime("runs/%Y%m%d_%H%M%S", time.gmtime()))
     if args.record == "":
         args.record = str(args.out / "run.mcap")
-    error = check_children(args)
+    error = check_outputs(args) or check_children(args)
     if error:
         p.error(error)
     return args
+
+
+def bag_files(record: str) -> list[Path]:
+    """The files the recorder writes for `--record` (its MCAP file and metadata.yaml)."""
+    from transfer_tools.bag.layout import output_files
+    return [f for f in output_files(Path(record), with_metadata=True) if f is not None]
+
+
+def check_outputs(args) -> str | None:
+    """Why the run may not write where it would (an earlier run's bag, checkpoints or logs in
+    --out, an existing bag at --record) unless --force, else None. Nothing is changed here."""
+    from keepaway_sim.outputs import OutputError, check_output_dir, check_output_file
+    try:
+        check_output_dir(args.out, force=args.force, option="--out")
+        if args.record:
+            check_output_file(args.record, force=args.force, option="--record", folder_ok=True)
+            for f in bag_files(args.record):
+                check_output_file(f, force=args.force, option="--record")
+    except OutputError as e:
+        return str(e)
+    return None
+
+
+def earlier_outputs(args) -> list[Path]:
+    """The files of an earlier run that this run would write again: its bag, keepers'
+    checkpoints, the children's logs."""
+    found = [f for f in bag_files(args.record) if f.is_file()] if args.record else []
+    found += sorted((args.out / "checkpoints").glob("keeper_*.npz"))
+    found += sorted((args.out / "logs").glob("*.log"))
+    return found
+
+
+def prepare_out(args) -> None:
+    """With --force, delete what an earlier run left where this one writes (a restarted keeper
+    must never resume from an earlier run's checkpoint; the recorder never replaces a bag)."""
+    if not args.force:
+        return
+    for f in earlier_outputs(args):
+        f.unlink(missing_ok=True)
+    if args.record:
+        from transfer_tools.bag.layout import is_bag_dir_name
+        bag = Path(args.record)
+        if is_bag_dir_name(bag) and bag.is_dir() and not any(bag.iterdir()):
+            bag.rmdir()
 
 
 def child_parsers() -> dict[str, object]:
@@ -129,7 +186,8 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
         kargs = [*common, "--agent", agent, "--seed", str(args.seed), "--min-subscribers",
                  "2" if args.record else "1",
                  "--checkpoint-out", str(out / "checkpoints" / f"{agent}.npz"),
-                 "--checkpoint-every", str(args.checkpoint_every)]
+                 "--checkpoint-every", str(args.checkpoint_every),
+                 *(["--force"] if args.force else [])]
         kargs += ["--policy", args.policy] if args.policy else \
             ["--representation", args.representation, "--params", args.params]
         keepers.append(Child(agent, "keeper_agents.ros.keeper_node", kargs, logs / f"{agent}.log"))
@@ -203,6 +261,7 @@ def bag_topics(path: str) -> dict[str, tuple[str, int]]:
 
 def run(args) -> dict:
     """Start everything, supervise until the run ends or a signal; stop in order; summarize."""
+    prepare_out(args)
     sim, keepers, recorder = make_children(args)
     stop: list[int] = []  # the stop signals received
     for sig in STOP_SIGNALS:

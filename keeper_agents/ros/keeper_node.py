@@ -64,6 +64,9 @@ class KeeperConfig:
     """write the checkpoint every N finished episodes, off the decision path (0: only at exit)"""
     shutdown_timeout_s: float = 45.0
     """after SIGINT/SIGTERM, exit even if flushing, saving or rclpy shutdown is not done"""
+    force: bool = False
+    """start even though checkpoint_out exists (an earlier result, replaced at the first save);
+    without it that is refused, unless it is the --checkpoint started from (continuing)"""
 
 
 # Ranges and what may change while the keeper runs; every other field is read-only.
@@ -116,6 +119,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--shutdown-timeout", type=float, dest="shutdown_timeout_s", metavar="S",
                    help="longest shutdown after a signal, s [shutdown_timeout_s] "
                         f"(default {d.shutdown_timeout_s})")
+    p.add_argument("--force", action=argparse.BooleanOptionalAction,
+                   help="replace an existing --checkpoint-out of an earlier run [force] "
+                        "(default off; continuing from it: --checkpoint SAME_PATH)")
     return p
 
 
@@ -129,6 +135,7 @@ def parse_args(argv: list[str] | None) -> KeeperConfig:
     """The config of the flags alone (no ROS parameters), checked; exits 2 if bad."""
     cfg = config_from_flags("keeper", KeeperConfig, RULES, parse_flags(argv), check_config)
     try:
+        check_checkpoint_out(cfg)
         build_actor_parts(cfg)
     except (ValueError, OSError) as e:
         fail("keeper", str(e).splitlines()[0])
@@ -143,6 +150,23 @@ def check_config(cfg: KeeperConfig) -> None:
     if keeper_index(cfg.agent) >= task.n_keepers:
         raise ValueError(f"{cfg.agent} does not exist in {task.name} "
                          f"(keepers 0..{task.n_keepers - 1})")
+
+
+def default_checkpoint_out(cfg: KeeperConfig) -> str:
+    return cfg.checkpoint_out or os.path.join("checkpoints", f"{cfg.agent}.npz")
+
+
+def check_checkpoint_out(cfg: KeeperConfig) -> None:
+    """ValueError at start if the keeper would replace an earlier result: an existing
+    checkpoint_out that is not the checkpoint it continues from, without force."""
+    writes = cfg.save_on_exit or cfg.checkpoint_every > 0
+    path = default_checkpoint_out(cfg)
+    if cfg.policy or not writes or cfg.force or not os.path.lexists(path):
+        return
+    if cfg.checkpoint and os.path.realpath(cfg.checkpoint) == os.path.realpath(path):
+        return
+    raise ValueError(f"checkpoint_out {path}: already exists (an earlier result); pass "
+                     f"--force to replace it, or --checkpoint {path} to continue from it")
 
 
 def build_actor_parts(cfg: KeeperConfig):
@@ -478,8 +502,7 @@ class KeeperNode:
 
     # ---- checkpoints ------------------------------------------------------------------------
     def checkpoint_path(self, path: str = "") -> str:
-        return path or self.cfg.checkpoint_out or os.path.join("checkpoints",
-                                                               f"{self.cfg.agent}.npz")
+        return path or default_checkpoint_out(self.cfg)
 
     def on_save(self, request, response):
         """SaveCheckpoint: write the current representation; failures become the message."""
@@ -515,6 +538,7 @@ def main(argv: list[str] | None = None) -> int:
         node, params = declare_config(Node, lambda c: c.agent, KeeperConfig, RULES, flags,
                                       check_config)
         try:
+            check_checkpoint_out(params.config)
             parts = build_actor_parts(params.config)
         except (ValueError, OSError) as e:
             node.destroy_node()

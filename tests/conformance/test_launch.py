@@ -28,7 +28,21 @@ def test_launch_file_is_installed_and_lists_its_arguments(ros2, ros2_tools_venv)
 def test_launch_refuses_a_run_without_an_end(ros2, tmp_path):
     result = ros2(*LAUNCH, f"out:={tmp_path / 'run'}", timeout=180)
     assert result.returncode != 0
-    assert "--episodes" in result.stdout + result.stderr
+    # bringup's error, with the options spelled as the launch's arguments
+    assert "give episodes N or hours H" in result.stdout + result.stderr
+
+
+def test_launch_refuses_to_replace_an_earlier_run(ros2, tmp_path):
+    out = tmp_path / "run"
+    ckpt = out / "checkpoints" / "keeper_0.npz"
+    ckpt.parent.mkdir(parents=True)
+    ckpt.write_bytes(b"an earlier run's learning")
+    result = ros2(*LAUNCH, "episodes:=1", "record:=true", f"out:={out}", timeout=180)
+    assert result.returncode != 0
+    assert (f"out {out}: already holds results; pass force:=true"
+            in result.stdout + result.stderr), result.stdout + result.stderr
+    assert ckpt.read_bytes() == b"an earlier run's learning"
+    assert [p.name for p in out.iterdir()] == ["checkpoints"]  # no bag, no logs: no node ran
 
 
 def wait_for(condition, timeout_s: float, what: str, procs):
@@ -56,7 +70,7 @@ def test_launch_runs_the_graph_and_stops_on_ctrl_c(ros2, ros2_procs, tmp_path):
     assert ros2_tools.wait_gone(children, 30) == [], log
     for k in range(3):  # keepers saved their learning on the way out
         assert (out / "checkpoints" / f"keeper_{k}.npz").is_file(), log
-    bag = bringup.parse_args(["--hours", "1", "--record", "--out", str(out)]).record
+    bag = bringup.parse_args(["--hours", "1", "--record", "--out", str(out), "--force"]).record
     topics = bringup.bag_topics(bag)  # a finished bag: the strict reader opens it
     assert topics["/keepaway/keeper_0/state"][1] > 0, topics
     failed = [line for line in log.splitlines()

@@ -137,14 +137,15 @@ def test_killed_keeper_rejoins_from_its_last_checkpoint(procs, tmp_path):
 def test_bringup_shows_a_keepers_fatal_error_and_stops_restarting_it(procs, tmp_path):
     out = tmp_path / "run"
     ckpt = out / "checkpoints" / "keeper_1.npz"
-    ckpt.parent.mkdir(parents=True)
-    ckpt.write_bytes(b"not a checkpoint")  # what a restarted keeper_1 would load
     proc = procs.start("bringup", "keepaway_sim.ros.bringup", "--checkpoint-every", "0",
                        "--hours", "0.2", "--out", str(out), pipe=True)
     first = proc.stdout.readline()
     pid = int(re.search(r"keeper_1 pid (\d+)", first).group(1))
     wait_for(lambda: "acting with" in (out / "logs" / "keeper_1.log").read_text(), 600,
              "keeper_1 to play")
+    # what the restarted keeper_1 will load (an --out holding files is refused at start)
+    ckpt.parent.mkdir(parents=True, exist_ok=True)
+    ckpt.write_bytes(b"not a checkpoint")
     subprocess.run(["kill", "-9", str(pid)], check=True)
     text, _ = proc.communicate(timeout=900)
     assert proc.returncode == 1

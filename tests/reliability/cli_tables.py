@@ -25,6 +25,8 @@ MAINS = {
     "sim_benchmark": "keepaway_sim.cli.benchmark:main",
     "experiment": "transfer_tools.experiments.cli:main",
     "offline_keeper": "keeper_agents.ros.offline_keeper:main",
+    "plot": "keeper_agents.cli.plot:main",
+    "bringup": "keepaway_sim.ros.bringup:main",  # clobber rows only: refused before any start
 }
 
 
@@ -59,6 +61,7 @@ TRANSFER = ["--method", "policy_to_value", "--bag", "{bag}", "--target", "rbf", 
 COLLECT = ["--policy", "hand_coded", "--tuples", "20", "--out", "{out}"]
 RENDER = ["--max-cycles", "5", "--no-gif", "--out-dir", "{outdir}"]
 OFFLINE = ["--out", "{out}"]
+PLOT = ["{run}/curve.csv", "--out", "{outdir}/curves.png"]
 
 BAD_VALUES: list[Case] = [
     # train -------------------------------------------------------------------------------------
@@ -174,6 +177,12 @@ BAD_VALUES: list[Case] = [
         (["--agent", "keeper_x"], "keeper_x"), (["--episodes", "x"], "--episodes"),
         (["--method", "complexify", "--target", "cmac2d"], "--source"),
     ]),
+    # plot --------------------------------------------------------------------------------------
+    *_cases("plot", PLOT, [
+        *_numeric("--block-hours", ("0",)), (["--baseline", "x=nan"], "--baseline x"),
+        (["--baseline", "x"], "--baseline"), (["--baseline", "x=abc"], "--baseline x"),
+    ]),
+    Case("plot", ("{missing}.csv", "--out", "{outdir}/curves.png"), "missing"),
 ]
 
 
@@ -203,6 +212,12 @@ CLOBBER: list[tuple[str, tuple[str, ...], str]] = [
                         "--out", "{ckpt}", "--force"), "{ckpt}"),
     ("experiment", ("{scenario}", "--out", "{scenario_dir}", "-q", "--workers", "1"),
      "{scenario}"),
+    ("plot", ("{run}/curve.csv", "--out", "{run}/curve.csv", "--force"), "{run}/curve.csv"),
+    ("plot", ("{run}/curve.csv", "--out", "{png}"), "{png}"),
+    # bringup: --episodes 1 so that, were the check gone, the run would end (and be caught)
+    ("bringup", ("--episodes", "1", "--out", "{bringup_run}"), "{bringup_run}"),
+    ("bringup", ("--episodes", "1", "--record", "--out", "{bringup_run}"), "{bringup_run}"),
+    ("bringup", ("--episodes", "1", "--record", "{bag}", "--out", "{outdir}"), "{bag}"),
 ]
 
 SCENARIO = {"name": "tiny", "trials": 1, "comparisons": [],
@@ -305,6 +320,13 @@ def fixtures(tmp: Path) -> dict[str, str]:
     (tmp / "badyaml.yaml").write_text("name: x\narms: [\n")
     f["scenario_bad_yaml"] = str(tmp / "badyaml.yaml")
     f["scenario_dir"] = str(tmp)
+    run = tmp / "bringup_run"  # what `bringup --record --out RUN` leaves
+    for name, data in (("run.mcap", Path(f["bag"]).read_bytes()), ("metadata.yaml", b"{}\n"),
+                       ("checkpoints/keeper_0.npz", ckpt.read_bytes()),
+                       ("logs/simulator.log", b"simulator: 1 episodes\n")):
+        (run / name).parent.mkdir(parents=True, exist_ok=True)
+        (run / name).write_bytes(data)
+    f["bringup_run"] = str(run)
     return f
 
 

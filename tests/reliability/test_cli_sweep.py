@@ -47,7 +47,8 @@ def test_clobber_is_refused_and_nothing_changes(cli, argv, keep, fx):
 VALID = [("train", T.TRAIN), ("transfer", T.TRANSFER), ("collect", T.COLLECT),
          ("render", T.RENDER), ("sim_benchmark", ["--episodes", "2", "--policy", "random"]),
          ("recover", ["{bag}", "-o", "{out}"]),
-         ("experiment", ["{scenario}", "--out", "{outdir}", "-q", "--workers", "1"])]
+         ("experiment", ["{scenario}", "--out", "{outdir}", "-q", "--workers", "1"]),
+         ("plot", T.PLOT)]
 
 
 @pytest.mark.timeout(600)
@@ -62,7 +63,7 @@ def test_the_tables_base_commands_succeed(cli, argv, fx, tmp_path):
     if cli != "sim_benchmark":
         assert Path(f["out"]).exists() or Path(f["outdir"]).exists()
     # a second run refuses to replace what the first wrote, --force allows it
-    if cli in ("train", "transfer", "collect", "render", "recover"):
+    if cli in ("train", "transfer", "collect", "render", "recover", "plot"):
         assert T.run_in_process(cli, T.fill(argv, f))[0] != 0
         code, err = T.run_in_process(cli, T.fill(argv, f) + ["--force"])
         assert code == 0, err
