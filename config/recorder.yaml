@@ -19,3 +19,6 @@
     compression: zstd
     # how often to look for new topics [changeable at run time]
     discover_every_s: 0.5
+    # after SIGINT/SIGTERM, keep recording up to this long while publishers of the recorded topics
+    # are still there (they may be flushing their last messages); 0: stop at once [read-only]
+    drain_timeout_s: 15.0

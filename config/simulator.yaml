@@ -43,5 +43,12 @@
     # readers each state topic must have before the run starts (keeper + recorder: 2); the other
     # topics need one fewer [read-only]
     min_subscribers: 1
+    # start only once a recorder said it matched every topic it was asked to record (its latched
+    # message on /keepaway_recorder/ready); bringup --record sets it [read-only]
+    wait_recorder: false
+    # at the end, wait up to this long for every reader (keepers, recorder) to acknowledge
+    # everything published before exiting; then warn (what is unacknowledged may be lost)
+    # [read-only]
+    flush_timeout_s: 60.0
     # print one JSON line per episode and a JSON summary at the end [read-only]
     json: false

@@ -178,7 +178,8 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
         "--hours", str(args.hours), "--noise" if args.noise else "--no-noise",
         "--decision-timeout", str(args.decision_timeout), "--json",
         "--silent-timeout", str(args.silent_timeout),
-        "--min-subscribers", "2" if args.record else "1"], logs / "simulator.log",
+        "--min-subscribers", "2" if args.record else "1",
+        *(["--wait-recorder"] if args.record else [])], logs / "simulator.log",
         pipe_stdout=True)
     keepers = []
     for k in range(args.task_config.n_keepers):

@@ -31,7 +31,8 @@ class SimLoop:
 
     def __init__(self, sim):
         self.sim = sim
-        self.wait = WaitLoop(sim.node, sim.decision_subs, events=sim.liveliness_events)
+        self.wait = WaitLoop(sim.node, [*sim.decision_subs, *sim.ready_subs],
+                             events=sim.liveliness_events)
         self.stop = False
         n = sim.task.n_keepers
         self.absent = [False] * n
@@ -219,14 +220,26 @@ class SimLoop:
         else:
             self.run_realtime()
         wall = time.perf_counter() - t0
-        self.wait_acked(5.0)
-        return self.summary(sim.game.total_cycles - start_cycles, wall)
+        unacked = self.wait_acked(sim.cfg.flush_timeout_s)
+        return {**self.summary(sim.game.total_cycles - start_cycles, wall),
+                "unacknowledged": unacked}
 
-    def wait_acked(self, timeout_s: float) -> None:
-        """Block until every reader acknowledged what was published (at the end of the run)."""
+    def wait_acked(self, timeout_s: float) -> list[str]:
+        """Block (timeout_s in all) until every reader acknowledged what was published, so
+        the run does not end before the recorder has everything; the topics still not
+        acknowledged (logged)."""
         sim = self.sim
+        deadline = time.monotonic() + timeout_s
+        unacked = []
         for pub in (*sim.state_pubs, sim.episode_pub, sim.clock_pub, sim.field_pub):
-            pub.wait_for_all_acked(rclpy_duration(timeout_s))
+            left = max(0.0, deadline - time.monotonic())
+            if not pub.wait_for_all_acked(rclpy_duration(left)):
+                unacked.append(pub.topic_name)
+        if unacked:
+            sim.node.get_logger().warning(
+                f"not acknowledged by every reader within {timeout_s:g} s (--flush-timeout): "
+                f"{', '.join(unacked)}; a recording may lack their last messages")
+        return unacked
 
     def run_realtime(self) -> None:
         """One cycle per cycle_ms; an episode's end takes its own tick (terminal states), the

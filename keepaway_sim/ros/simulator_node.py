@@ -65,6 +65,12 @@ class SimConfig:
     min_subscribers: int = 1
     """readers each state topic must have before the run starts (keeper + recorder: 2); the
     other topics need one fewer"""
+    wait_recorder: bool = False
+    """start only once a recorder said it matched every topic it was asked to record (its
+    latched message on /keepaway_recorder/ready); bringup --record sets it"""
+    flush_timeout_s: float = 60.0
+    """at the end, wait up to this long for every reader (keepers, recorder) to acknowledge
+    everything published before exiting; then warn (what is unacknowledged may be lost)"""
     json: bool = False
     """print one JSON line per episode and a JSON summary at the end"""
 
@@ -85,6 +91,7 @@ RULES = {
     "field_every": Rule(lo=0, hi=1_000_000, changeable=True),
     "wait_keepers_s": Rule(lo=0.0, hi=1e6),
     "min_subscribers": Rule(lo=0, hi=1000),
+    "flush_timeout_s": Rule(lo=0.0, hi=1e6),
 }
 
 
@@ -125,6 +132,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-subscribers", type=int,
                    help=f"subscribers per state topic before starting [min_subscribers] "
                         f"(default {d.min_subscribers})")
+    p.add_argument("--wait-recorder", action=argparse.BooleanOptionalAction,
+                   help="start only once a recorder reports every topic it records matched "
+                        "[wait_recorder] (default off)")
+    p.add_argument("--flush-timeout", type=float, dest="flush_timeout_s", metavar="S",
+                   help=f"at the end, wait up to S s for readers to acknowledge everything "
+                        f"[flush_timeout_s] (default {d.flush_timeout_s})")
     p.add_argument("--json", action="store_true",
                    help="JSON lines on stdout [json]")
     return p
@@ -204,6 +217,17 @@ class SimulatorNode:
         self.actions: dict[int, int] = {}
         self.received = [0] * n
         self.stale = 0
+        # the recorder's latched "every topic I record is matched" (None: not heard yet)
+        self.recorder_ready: str | None = None
+        self.ready_subs = []
+        if cfg.wait_recorder:
+            from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+            from std_msgs.msg import String
+
+            self.ready_subs = [node.create_subscription(
+                String, T.RECORDER_READY, self.on_recorder_ready, QoSProfile(
+                    depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.TRANSIENT_LOCAL))]
 
     def reconfigure(self, cfg: SimConfig) -> None:
         """A changed parameter: the loop reads self.cfg every cycle."""
@@ -232,6 +256,11 @@ class SimulatorNode:
                 " HoldBall instead", throttle_duration_sec=5.0)
         self.stale += 1
 
+    def on_recorder_ready(self, msg) -> None:
+        if self.recorder_ready is None:
+            self.node.get_logger().info(f"the recorder is ready: {msg.data}")
+        self.recorder_ready = msg.data
+
     def on_liveliness(self, k: int, info) -> None:
         self.alive[k] = int(info.alive_count)
 
@@ -253,6 +282,9 @@ class SimulatorNode:
                 if p.get_subscription_count() < n - 1]
         out += [f"{s.topic_name}: no keeper" for s in self.decision_subs
                 if s.get_publisher_count() < 1]
+        if self.cfg.wait_recorder and self.recorder_ready is None:
+            out.append("the recorder: not ready (it has not matched every topic it records; "
+                       "its log says which)")
         return out
 
     def keepers_connected(self) -> bool:
@@ -261,7 +293,8 @@ class SimulatorNode:
         return (all(p.get_subscription_count() >= n for p in self.state_pubs)
                 and all(p.get_subscription_count() >= n - 1
                         for p in (self.clock_pub, self.episode_pub, self.field_pub))
-                and all(s.get_publisher_count() >= 1 for s in self.decision_subs))
+                and all(s.get_publisher_count() >= 1 for s in self.decision_subs)
+                and (not self.cfg.wait_recorder or self.recorder_ready is not None))
 
 
 def main(argv: list[str] | None = None) -> int:

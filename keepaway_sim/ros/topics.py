@@ -7,6 +7,8 @@ from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSPro
 EPISODES = "/keepaway/episodes"
 FIELD = "/keepaway/field"
 CLOCK = "/clock"
+# latched std_msgs/String from the recorder once it matched every topic it was asked to record
+RECORDER_READY = "/keepaway_recorder/ready"
 CYCLE_S = 0.1  # one Keepaway cycle of simulated time
 
 # Reliable with a deep history: a reader that lags (recorder, busy keeper) loses nothing unless it

@@ -29,7 +29,9 @@ EXPECTED = {
 
 
 def record_run(procs, bag: Path, seed: int, episodes: int, *recorder_args: str):
-    recorder = procs.start("recorder", RECORDER, "--output", str(bag), *recorder_args)
+    # the module's keepers outlive the recorder: no waiting for their publishers to go
+    recorder = procs.start("recorder", RECORDER, "--output", str(bag), "--drain-timeout", "1",
+                           *recorder_args)
     end = procs.sim("--seed", str(seed), "--episodes", str(episodes),
                     "--min-subscribers", "2").result(240)
     return recorder, end
@@ -125,3 +127,46 @@ def test_recorder_on_a_full_disk_exits_with_an_error_and_a_readable_bag(procs, p
     info = yaml.safe_load((run / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     assert info["message_count"] == kept
     assert sorted(p.name for p in run.iterdir()) == ["metadata.yaml", "run.mcap"]
+
+
+def wait_for(condition, timeout_s: float, what: str) -> None:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, f"timed out waiting for {what}"
+        time.sleep(0.05)
+
+
+def test_a_run_starts_only_once_the_recorder_matched_every_topic_it_records(
+        procs, policy_keepers, ros_node, tmp_path):
+    """Not only the task's standard topics: one the recorder can subscribe to only once it is
+    published (its type unknown before) holds the run until it is matched (issue 13)."""
+    from std_msgs.msg import String
+    bag = tmp_path / "extra.mcap"
+    extra = "/test_extra/chatter"
+    recorder = procs.start("recorder", RECORDER, "--output", str(bag), "--drain-timeout", "1",
+                           "--topics", "/keepaway/episodes", "/keepaway/keeper_0/state", extra)
+    sim = procs.sim("--seed", "3", "--episodes", "2", "--wait-recorder")
+    wait_for(lambda: "the recorder: not ready" in procs.log(sim.proc), 240,
+             "the simulator to say it waits for the recorder")
+    wait_for(lambda: f"{extra}: not published yet" in procs.log(recorder), 240,
+             "the recorder to name the topic it lacks")
+    assert not sim.episodes and sim.proc.poll() is None  # still waiting, nothing played
+    published = time.time_ns()  # the recorder's receive stamps use the same (system) clock
+    pub = ros_node.create_publisher(String, extra, 10)
+    n = 0
+    while sim.proc.poll() is None:  # chatter until the run has ended
+        pub.publish(String(data=str(n)))
+        n += 1
+        time.sleep(0.1)
+    end = sim.result(60)
+    recorder.send_signal(signal.SIGINT)
+    assert recorder.wait(60) == 0, procs.log(recorder)
+    assert "ready: every one of the 3 topics asked for is matched" in procs.log(recorder)
+    reader = BagReader(bag)
+    assert reader.topics["/keepaway/episodes"].message_count == end["episodes"] == 2
+    assert reader.topics["/keepaway/keeper_0/state"].message_count == \
+        end["total_cycles"] + end["episodes"]  # every state: the run waited for the recorder
+    assert reader.topics[extra].message_count > 0
+    states = [m.log_time_ns for m in reader.messages(decode=False)
+              if m.topic == "/keepaway/keeper_0/state"]
+    assert min(states) > published  # the game started after the extra topic appeared

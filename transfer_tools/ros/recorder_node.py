@@ -5,7 +5,12 @@ BagWriter, with the publishers' offered QoS as channel metadata. Default: every 
 and /clock (the task's standard topics subscribed at once, others as they are discovered).
 The output is a bag directory (`-o DIR`: DIR/metadata.yaml, DIR/DIR_0.mcap) or `-o X.mcap`
 with metadata.yaml beside it; an existing bag is never replaced.
-SIGINT/SIGTERM: take what is still queued, close the file. After SIGKILL: `recover` the bag.
+Readiness: once every topic it is asked to record (--topics, or the task's standard topics) has
+a subscription matched with a publisher, the recorder says so on /keepaway_recorder/ready (latched
+std_msgs/String, JSON {"topics": [...]}); a simulator run with --wait-recorder starts only then.
+SIGINT/SIGTERM: keep taking messages until the publishers of the recorded topics are gone (they
+flush what they sent first) or --drain-timeout passes (a second signal: at once), take what is
+still queued, close the file. After SIGKILL: `recover` the bag.
 A failed write (disk full): the bag is cut back to its last complete chunk and finished, the
 error is printed and the exit status is 1.
 """
@@ -43,6 +48,9 @@ class RecorderConfig:
     """zstd or none"""
     discover_every_s: float = 0.5
     """how often to look for new topics"""
+    drain_timeout_s: float = 15.0
+    """after SIGINT/SIGTERM, keep recording up to this long while publishers of the recorded
+    topics are still there (they may be flushing their last messages); 0: stop at once"""
 
 
 NODE = "keepaway_recorder"
@@ -50,6 +58,7 @@ RULES = {
     "chunk_size": Rule(lo=1, hi=2**31 - 1),
     "compression": Rule(choices=("zstd", "none")),
     "discover_every_s": Rule(lo=0.001, hi=3600.0, changeable=True),
+    "drain_timeout_s": Rule(lo=0.0, hi=3600.0),
 }
 
 
@@ -72,6 +81,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--discover-every", type=float, dest="discover_every_s",
                    help=f"seconds between topic discoveries [discover_every_s] "
                         f"(default {d.discover_every_s})")
+    p.add_argument("--drain-timeout", type=float, dest="drain_timeout_s", metavar="S",
+                   help=f"after a stop signal, keep recording up to S s while the recorded "
+                        f"topics' publishers remain [drain_timeout_s] "
+                        f"(default {d.drain_timeout_s})")
     return p
 
 
@@ -166,17 +179,36 @@ class RecorderNode:
         self.counts: dict[str, int] = {}
         self.error = ""  # set when the bag could not be written
         expected = standard_topics(cfg.task)
-        wanted = cfg.topics or tuple(expected)
-        self.new = [self.subscribe(t, expected[t]) for t in wanted if t in expected]
+        self.asked = cfg.topics or tuple(expected)  # what must be matched before a run starts
+        self.new = [self.subscribe(t, expected[t]) for t in self.asked if t in expected]
+        self.ready_sent = False
 
     def reconfigure(self, cfg: RecorderConfig) -> None:
         self.cfg = cfg
         self.node.get_logger().info(f"looking for new topics every {cfg.discover_every_s} s")
 
     def selected(self, topic: str) -> bool:
+        from keepaway_sim.ros.topics import RECORDER_READY
+        if topic == RECORDER_READY:
+            return False
         if self.cfg.topics:
             return topic in self.cfg.topics
         return topic == "/clock" or topic.startswith("/keepaway/")
+
+    def unmatched(self) -> list[str]:
+        """The asked topics the recorder cannot record yet, with why (empty: ready)."""
+        out = []
+        for topic in self.asked:
+            sub = self.subs.get(topic)
+            if sub is None:
+                out.append(f"{topic}: not published yet (type unknown)")
+            elif sub.get_publisher_count() < 1:
+                out.append(f"{topic}: no publisher matched")
+        return out
+
+    def publishers_left(self) -> int:
+        """Matched publishers of the recorded topics still there."""
+        return sum(sub.get_publisher_count() for sub in self.subs.values())
 
     def subscribe(self, topic: str, type_name: str):
         """A raw subscription whose QoS accepts any publisher of the project's topics."""
@@ -223,6 +255,56 @@ class RecorderNode:
         return new
 
 
+class Readiness:
+    """Says once (latched, topics.RECORDER_READY) that every asked topic is matched; logs what
+    it still waits for meanwhile."""
+
+    def __init__(self, rec: RecorderNode, node):
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import String
+
+        from keepaway_sim.ros.topics import RECORDER_READY
+        self.rec, self.msg = rec, String()
+        self.pub = node.create_publisher(String, RECORDER_READY, QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.next_say = time.monotonic() + 2.0
+
+    def check(self) -> bool:
+        if self.rec.ready_sent:
+            return True
+        missing = self.rec.unmatched()
+        if missing:
+            now = time.monotonic()
+            if now >= self.next_say:
+                self.rec.node.get_logger().info(f"not ready: {'; '.join(missing)}")
+                self.next_say = now + 10.0
+            return False
+        import json
+        self.msg.data = json.dumps({"topics": sorted(self.rec.asked)})
+        self.pub.publish(self.msg)
+        self.rec.ready_sent = True
+        self.rec.node.get_logger().info(f"ready: every one of the {len(self.rec.asked)} "
+                                        f"topics asked for is matched")
+        return True
+
+
+def drain(rec: RecorderNode, loop, stop: list) -> None:
+    """After a stop signal: keep taking messages while publishers of the recorded topics are
+    still there (flushing their last messages), up to drain_timeout_s or a second signal."""
+    deadline = time.monotonic() + rec.cfg.drain_timeout_s
+    signals = len(stop)
+    said = False
+    while (not rec.error and len(stop) <= signals and time.monotonic() < deadline
+           and rec.publishers_left()):
+        if not said:
+            rec.node.get_logger().info(
+                f"stopping: recording until {rec.publishers_left()} publishers are gone "
+                f"(at most {rec.cfg.drain_timeout_s:g} s; signal again to stop now)")
+            said = True
+        loop.spin_once(0.05)
+
+
 def default_output() -> str:
     return time.strftime("bags/keepaway_%Y%m%d_%H%M%S", time.gmtime())
 
@@ -263,6 +345,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     rec = RecorderNode(node, params, writer)
     loop = WaitLoop(rec.node, rec.new)
+    ready = Readiness(rec, node)
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
@@ -277,6 +360,8 @@ def main(argv: list[str] | None = None) -> int:
                 for sub in rec.discover():
                     loop.add_subscription(sub)
                 last_look = time.monotonic()
+            ready.check()
+        drain(rec, loop, stop)
         if not rec.error:
             loop.take_all()
     finally:
