@@ -28,14 +28,14 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
-    from keepaway_sim.cli.args import Parser  # errors are one line: `prog: error: ...`
+    from keepaway_sim.cli.args import SEED, Parser  # errors are one line: `prog: error: ...`
     p = Parser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("--task", default="3v2", help="NvM (default %(default)s)")
     p.add_argument("--region-size", type=float, default=20.0)
     p.add_argument("--representation", "-r", default="cmac", help="keepers' representation")
     p.add_argument("--params", default="", help="JSON object of representation parameters")
     p.add_argument("--policy", default="", help="keepers act with a benchmark policy instead")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=SEED, default=0, help="run seed, in [0, 2**32)")
     p.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     p.add_argument("--episodes", type=int, default=0, help="stop after N episodes")
     p.add_argument("--hours", type=float, default=0.0, help="stop after H simulated hours")

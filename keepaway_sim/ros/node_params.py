@@ -417,7 +417,10 @@ def config_from_flags(prog: str, cls, rules: dict[str, Rule], flags: dict[str, A
         cfg = cls(**flags)
         for f in fields_of(cls, rules, kinds):
             value = to_ros(getattr(cfg, f.name), f.kind, f.rule)
-            from_ros(value, f.kind, f.rule, f.optional)
+            try:
+                from_ros(value, f.kind, f.rule, f.optional)
+            except ValueError as e:  # the error names the field, as the range errors do
+                raise ValueError(f"{f.name} {e}") from None
             r = f.rule
             if f.kind in (INT, FLOAT) and ((r.lo is not None and value < r.lo)
                                            or (r.hi is not None and value > r.hi)):

@@ -99,7 +99,7 @@ def test_nn_swaps_rejected_or_accepted_never_stall_decisions(procs, ros_node):
     (["--policy", "smart"], "keeper_0: unknown policy 'smart'"),
     (["--decision-timeout", "nan"], "--decision-timeout must be a finite number > 0"),
     (["--decision-timeout", "0"], "--decision-timeout must be a finite number > 0"),
-    (["--seed", "-1"], "--seed must be >= 0"),
+    (["--seed", "-1"], "--seed: must be in [0, 2**32), got -1"),
     (["--hours", "inf"], "--hours must be a finite number >= 0"),
     (["--task", "3x2"], "task name must look like '3v2'"),
     (["--silent-timeout", "-2"], "simulator: silent_timeout_s must be in 0.0..1000000.0"),

@@ -26,8 +26,18 @@ MAINS = {
     "experiment": "transfer_tools.experiments.cli:main",
     "offline_keeper": "keeper_agents.ros.offline_keeper:main",
     "plot": "keeper_agents.cli.plot:main",
-    "bringup": "keepaway_sim.ros.bringup:main",  # clobber rows only: refused before any start
+    # refused before anything starts (were a check gone, a one-episode run would start)
+    "bringup": "keepaway_sim.ros.bringup:main",
+    # the keeper node's start-up checks (what its main and bringup run before any ROS)
+    "keeper": "cli_tables:keeper_start_checks",
 }
+
+
+def keeper_start_checks(argv: list[str]) -> int:
+    """The keeper's checks of its command line at start (exit 2 with one line if refused)."""
+    from keeper_agents.ros import keeper_node
+    keeper_node.parse_args(list(argv))
+    return 0
 
 
 @dataclass(frozen=True)
@@ -62,6 +72,7 @@ COLLECT = ["--policy", "hand_coded", "--tuples", "20", "--out", "{out}"]
 RENDER = ["--max-cycles", "5", "--no-gif", "--out-dir", "{outdir}"]
 OFFLINE = ["--out", "{out}"]
 PLOT = ["{run}/curve.csv", "--out", "{outdir}/curves.png"]
+BRINGUP = ["--episodes", "1", "--out", "{outdir}"]
 
 BAD_VALUES: list[Case] = [
     # train -------------------------------------------------------------------------------------
@@ -183,6 +194,23 @@ BAD_VALUES: list[Case] = [
         (["--baseline", "x"], "--baseline"), (["--baseline", "x=abc"], "--baseline x"),
     ]),
     Case("plot", ("{missing}.csv", "--out", "{outdir}/curves.png"), "missing"),
+    # bringup (every child's command line checked by the child's own parser) ------------------
+    *_cases("bringup", BRINGUP, [
+        *_numeric("--region-size", ("0",)), (["--region-size", "5"], "region_size"),
+        *_numeric("--decision-timeout", ("0",)),
+        *_numeric("--seed", ("1.5", "4294967296")), *_numeric("--hours", skip=("-1",)),
+        (["--hours", "-1"], "--hours"), *_numeric("--episodes", ("1.5",)),
+        *_numeric("--restarts"), *_numeric("--progress-every", ("0",)),
+        *[(a, "silent") for a, _ in _numeric("--silent-timeout")],
+        *_numeric("--checkpoint-every", skip=("-1", "nan", "inf", "-inf")),
+        (["--checkpoint-every", "-1"], "checkpoint_every"),
+        (["--task", "100v2"], "100v2"), (["--task", "3x2"], "3x2"),
+        (["-r", "nonsense"], "nonsense"), (["--params", '{"alpha": NaN}'], "alpha"),
+        (["--params", '{"alpha": -1}'], "alpha"), (["--params", "[1]"], "JSON object"),
+        (["--params", '{"bogus": 1}'], "bogus"), (["--policy", "bogus"], "bogus"),
+        (["--mode", "fast"], "--mode"),
+    ]),
+    Case("bringup", ("--out", "{outdir}"), "--episodes"),  # a run without an end
 ]
 
 
@@ -218,6 +246,8 @@ CLOBBER: list[tuple[str, tuple[str, ...], str]] = [
     ("bringup", ("--episodes", "1", "--out", "{bringup_run}"), "{bringup_run}"),
     ("bringup", ("--episodes", "1", "--record", "--out", "{bringup_run}"), "{bringup_run}"),
     ("bringup", ("--episodes", "1", "--record", "{bag}", "--out", "{outdir}"), "{bag}"),
+    ("keeper", ("--checkpoint-out", "{ckpt}"), "{ckpt}"),
+    ("keeper", ("--checkpoint-out", "{ckpt}", "--checkpoint", "{garbage}"), "{ckpt}"),
 ]
 
 SCENARIO = {"name": "tiny", "trials": 1, "comparisons": [],
