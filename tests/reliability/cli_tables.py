@@ -240,6 +240,8 @@ CLOBBER: list[tuple[str, tuple[str, ...], str]] = [
                         "--out", "{ckpt}", "--force"), "{ckpt}"),
     ("experiment", ("{scenario}", "--out", "{scenario_dir}", "-q", "--workers", "1"),
      "{scenario}"),
+    ("experiment", ("{scenario}", "--out", "{bringup_run}", "-q", "--workers", "1"),
+     "{bringup_run}"),  # a folder of other results is no experiment to continue
     ("plot", ("{run}/curve.csv", "--out", "{run}/curve.csv", "--force"), "{run}/curve.csv"),
     ("plot", ("{run}/curve.csv", "--out", "{png}"), "{png}"),
     # bringup: --episodes 1 so that, were the check gone, the run would end (and be caught)

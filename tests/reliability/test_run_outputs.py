@@ -135,3 +135,20 @@ def test_a_keeper_never_replaces_an_earlier_checkpoint_unless_continuing_or_forc
     assert keeper_refusal(["--checkpoint-out", str(ckpt), "--policy", "hand_coded"]) is None
     assert keeper_refusal(["--checkpoint-out", str(ckpt), "--no-save-on-exit",
                            "--checkpoint-every", "0"]) is None
+
+
+def test_the_experiment_report_never_writes_into_the_runs_it_reads(tmp_path, capsys):
+    from transfer_tools.experiments import report
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "summary.json").write_text('{"finished": true}\n')
+    for argv in (["--out", str(run / "summary.json")], ["--out", str(run / "results.md")],
+                 ["--out", str(tmp_path / "doc.md"), "--img", str(run)],
+                 ["--out", str(tmp_path / "doc.md"), "--img", str(run / "img")]):
+        assert report.main([str(run), *argv]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("report: error: ") \
+            and "overlaps the input" in err[0], err
+    assert sorted(p.name for p in run.iterdir()) == ["summary.json"]
+    assert (run / "summary.json").read_text() == '{"finished": true}\n'
+    assert not (tmp_path / "doc.md").exists()

@@ -25,7 +25,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = Parser(prog="experiment", description=__doc__,
                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scenario", help=f"a shipped scenario {scenario_names()} or a .yaml path")
-    p.add_argument("--out", "-o", required=True, help="results directory (resumable)")
+    p.add_argument("--out", "-o", required=True,
+                   help="results directory: new, empty, or an earlier run of the same scenario "
+                        "(continued; another scenario's or other files are refused)")
     p.add_argument("--quick", action="store_true", help="the scenario's small CI variant")
     p.add_argument("--trials", type=number("[1, 100000]", integer=True),
                    help="override the number of trials")
@@ -50,6 +52,11 @@ def main(argv: list[str] | None = None) -> int:
         scenario_file = args.scenario if Path(args.scenario).suffix else None
         # continuing a run is what --out means here; only a file or an input is refused
         check_output_dir(args.out, [scenario_file], option="--out", resume=True)
+        out = Path(args.out)
+        if out.is_dir() and any(out.iterdir()) and not (out / "config.yaml").is_file():
+            raise ValueError(f"--out {out}: already holds files but no experiment's "
+                             f"config.yaml (not an earlier run to continue); choose a new or "
+                             f"empty folder")
         overrides = {k: v for k, v in (("trials", args.trials), ("seed", args.seed))
                      if v is not None}
         if overrides:

@@ -134,12 +134,15 @@ def write(doc: Path, block: str) -> None:
         text = head + block + ("\n" + tail if tail else "")
     else:
         text = text.rstrip("\n") + "\n\n" + block
-    doc.write_text(text)
+    from keepaway_sim.outputs import atomic_write_text
+    atomic_write_text(doc, text)
 
 
 def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="report", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    from keepaway_sim.cli.args import Parser, fail
+    from keepaway_sim.outputs import OutputError, check_not_input
+    p = Parser(prog="report", description=__doc__,
+               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("runs", nargs="+", help="finished run directories (with summary.json)")
     p.add_argument("--out", default="docs/results.md", help="document to update")
     p.add_argument("--img", default="docs/img/experiments", help="where figures/CSVs go")
@@ -150,7 +153,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"report: error: not finished runs (no summary.json): {missing}", file=sys.stderr)
         return 2
     doc = Path(args.out)
-    write(doc, render(runs, Path(args.img), doc))
+    try:  # the runs are inputs: neither the document nor the figures go into one
+        check_not_input(doc, runs, "--out")
+        check_not_input(args.img, runs, "--img", folder=True)
+        if doc.is_dir():
+            raise OutputError(f"--out {doc}: is a directory, expected a document")
+        write(doc, render(runs, Path(args.img), doc))
+    except (OSError, ValueError, KeyError) as e:
+        return fail("report", e)
     print(f"report: {len(runs)} run(s) -> {doc}")
     return 0
 
