@@ -389,6 +389,7 @@ def summarize(args, progress, died, keeper_rcs, rec_rc, keepers, interrupted) ->
            "hold_trend_s": hold_trend(durations), "defaulted": end.get("defaulted"),
            "received": end.get("received"), "died": died, "interrupted": interrupted,
            "restarts": {c.name: c.restarts for c in keepers}, "out": str(args.out),
+           "unacknowledged": end.get("unacknowledged") or [],
            "bag": args.record, "durations": durations}
     if args.record and rec_rc == 0:
         out["topics"] = bag_topics(args.record)
@@ -424,6 +425,8 @@ def print_summary(s: dict) -> None:
     print(f"decisions received {s['received']}, defaulted {s['defaulted']}")
     for line in s["died"]:
         print(f"died: {line}")
+    if s.get("unacknowledged"):
+        print("not acknowledged by every reader at the end: " + ", ".join(s["unacknowledged"]))
     print(f"run directory: {s['out']}")
     if s.get("bag"):
         print(f"bag: {s['bag']}")

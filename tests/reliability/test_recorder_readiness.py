@@ -198,3 +198,13 @@ def test_the_simulator_ends_only_once_everything_is_acknowledged_or_says_what_is
     assert unacked == ["/keepaway/episodes"]
     assert "not acknowledged by every reader within 60 s" in node.logged[-1]
     assert len(waited) == 4 and all(0 < ns <= 60e9 for ns in waited)  # one shared bound
+
+
+def test_bringup_reports_what_the_simulator_could_not_get_acknowledged(tmp_path, capsys):
+    from keepaway_sim.ros import bringup
+    args = bringup.parse_args(["--hours", "1", "--out", str(tmp_path / "run")])
+    end = {"durations": [10, 20], "total_cycles": 30, "unacknowledged": ["/clock"]}
+    s = bringup.summarize(args, SimpleNamespace(end=end, episodes=[]), [], [0], None, [], False)
+    assert s["unacknowledged"] == ["/clock"]
+    bringup.print_summary(s)
+    assert "not acknowledged by every reader at the end: /clock" in capsys.readouterr().out
