@@ -39,6 +39,7 @@ RECORD = ("record", "false", "record the run (bag in <out>, or at bag:=PATH)")
 BAG = ("bag", "", "where the recorder writes (default: bringup's, in the run directory)")
 PARAMS_FILE = ("params_file", "", "ROS parameters file (YAML) given to every node")
 SIGTERM_TIMEOUT_S = "60"  # after SIGINT: time to save checkpoints, close the bag (loaded machine)
+RECORDER_DRAIN_S = 15.0  # after SIGINT the recorder records up to this long while keepers flush
 
 # bringup's Child.module -> the package's executable running it
 EXECUTABLES = {
@@ -87,7 +88,8 @@ def _nodes(context):
     except SystemExit as e:  # argparse printed what is wrong
         raise RuntimeError(f"invalid launch arguments (bringup {' '.join(argv)})") from e
     bringup.prepare_out(args)  # force:=true: the earlier run's files go before any node starts
-    sim, keepers, recorder = bringup.make_children(args)
+    # every node gets SIGINT at once: the recorder records while keepers flush their last
+    sim, keepers, recorder = bringup.make_children(args, recorder_drain_s=RECORDER_DRAIN_S)
     params_file = LaunchConfiguration(PARAMS_FILE[0]).perform(context)
     nodes = []
     for child in [c for c in (recorder, *keepers, sim) if c is not None]:

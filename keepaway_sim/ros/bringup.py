@@ -169,8 +169,12 @@ def check_children(args) -> str | None:
     return None
 
 
-def make_children(args) -> tuple[Child, list[Child], Child | None]:
-    """The simulator, keepers and recorder of a run (not started)."""
+def make_children(args, recorder_drain_s: float = 0.0
+                  ) -> tuple[Child, list[Child], Child | None]:
+    """The simulator, keepers and recorder of a run (not started). `recorder_drain_s`: how
+    long a stopped recorder keeps recording while publishers remain: bringup stops it after
+    every other node has exited and flushed (0: nothing to wait for, and a killed keeper's stale
+    writer must not hold it); the launch stops every node at once and passes more."""
     out, logs = args.out, args.out / "logs"
     common = ["--task", args.task, "--region-size", str(args.region_size)]
     sim = Child("simulator", "keepaway_sim.ros.simulator_node", [
@@ -195,7 +199,8 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
     recorder = None
     if args.record:
         recorder = Child("recorder", "transfer_tools.ros.recorder_node",
-                         ["--output", args.record, "--task", args.task], logs / "recorder.log")
+                         ["--output", args.record, "--task", args.task,
+                          "--drain-timeout", str(recorder_drain_s)], logs / "recorder.log")
     return sim, keepers, recorder
 
 

@@ -208,3 +208,12 @@ def test_bringup_reports_what_the_simulator_could_not_get_acknowledged(tmp_path,
     assert s["unacknowledged"] == ["/clock"]
     bringup.print_summary(s)
     assert "not acknowledged by every reader at the end: /clock" in capsys.readouterr().out
+
+
+def test_bringups_recorder_does_not_drain_the_launchs_does(tmp_path):
+    from keepaway_sim.ros import bringup
+    args = bringup.parse_args(["--hours", "1", "--record", "--out", str(tmp_path / "run")])
+    for drain, expect in ((None, 0.0), (15.0, 15.0)):
+        kw = {} if drain is None else {"recorder_drain_s": drain}
+        _, _, rec = bringup.make_children(args, **kw)
+        assert R.parse_args(rec.args).drain_timeout_s == expect
