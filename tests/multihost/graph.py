@@ -25,8 +25,10 @@ def run_graph(procs: HostProcesses, where: Placement, sim_args: list[str],
     record = bag is not None
     readers = "2" if record else "1"
     if record:
+        # closing SIGINTs every node at once: the recorder records while the keepers flush,
+        # bounded well inside close()'s 20 s (a cut link may hide a keeper's leaving)
         recorder = procs.node(where.recorder, "recorder", RECORDER, "--output", str(bag),
-                              "--task", "3v2")
+                              "--task", "3v2", "--drain-timeout", "5")
     for k, host in enumerate(where.keepers):
         procs.node(host, f"keeper_{k}", KEEPER, "--agent", f"keeper_{k}", "--min-subscribers",
                    readers, "--no-save-on-exit", *keeper_args)
