@@ -38,4 +38,7 @@ if [[ $(id -u) == 0 ]] && ! command -v ip >/dev/null && command -v apt-get >/dev
   apt-get update -qq && apt-get install -y -qq iproute2 >/dev/null
 fi
 cd "$ROOT"
-exec "$VENV/bin/python" -m pytest "$@"
+# The files run on KEEPAWAY_TEST_WORKERS pytest-xdist workers (default 4: a ROS test mostly waits
+# on its nodes, so four keep two cores busy), each file on one worker so that its module fixtures
+# (a graph of nodes, test hosts) start once. KEEPAWAY_TEST_WORKERS=0: one process, in order.
+exec "$VENV/bin/python" -m pytest -n "${KEEPAWAY_TEST_WORKERS:-4}" --dist loadfile "$@"

@@ -15,3 +15,26 @@ def pytest_sessionstart(session):
 def pytest_sessionfinish(session, exitstatus):
     if _load is not None:
         _load.close()
+
+
+# Files that take longest go first, so that with pytest-xdist (scripts/test.sh runs the files on
+# several workers, each file on one) the run does not end waiting for one of them. Measured with
+# `--durations=0` (docs/benchmarks.md, "Tests"); order within a file is unchanged.
+LONGEST_FIRST = (
+    "tests/nodes/test_faults.py", "tests/agents/test_learning.py",
+    "tests/experiments/test_experiment_runs.py", "tests/multihost/test_ray_across_hosts.py",
+    "tests/setup/test_ros2_run.py", "tests/conformance/test_launch.py",
+    "tests/nodes/test_bringup.py", "tests/multihost/test_ros_across_hosts.py",
+    "tests/nodes/test_kill_rejoin.py", "tests/nodes/test_learning_over_ros.py",
+    "tests/replay/test_replay_ros.py", "tests/reliability/test_cli_sweep.py",
+    "tests/conformance/", "tests/nodes/",
+)
+
+
+def _rank(path: str) -> int:
+    return next((i for i, p in enumerate(LONGEST_FIRST) if path.startswith(p)),
+                len(LONGEST_FIRST))
+
+
+def pytest_collection_modifyitems(session, config, items):
+    items.sort(key=lambda item: _rank(item.nodeid))  # stable: the rest keeps its order

@@ -23,10 +23,16 @@ def claim_domain(first: int | None = None) -> tuple[int, object]:
     raise RuntimeError(f"all ROS domains {DOMAINS.start}..{DOMAINS.stop - 1} are in use by tests")
 
 
+MARK = "KEEPAWAY_TEST_CLAIMED_DOMAIN"  # the id a test process claimed, seen by its children
+
+
 def claim_for_this_run() -> None:
-    """Give this process (and its children) a locked domain unless ROS_DOMAIN_ID is set."""
+    """Give this process (and its children) a locked domain unless ROS_DOMAIN_ID is set from
+    outside. A pytest-xdist worker inherits its controller's claimed id: it claims its own."""
     global claimed, _lock
-    if "ROS_DOMAIN_ID" not in os.environ:
+    inherited = os.environ.get(MARK)
+    if "ROS_DOMAIN_ID" not in os.environ or (
+            inherited == os.environ["ROS_DOMAIN_ID"] and "PYTEST_XDIST_WORKER" in os.environ):
         claimed, _lock = claim_domain()
-        os.environ["ROS_DOMAIN_ID"] = str(claimed)
+        os.environ["ROS_DOMAIN_ID"] = os.environ[MARK] = str(claimed)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
