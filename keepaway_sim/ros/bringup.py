@@ -28,13 +28,14 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    from keepaway_sim.cli.args import SEED, Parser  # errors are one line: `prog: error: ...`
+    p = Parser(prog=prog, description=__doc__.splitlines()[0])
     p.add_argument("--task", default="3v2", help="NvM (default %(default)s)")
     p.add_argument("--region-size", type=float, default=20.0)
     p.add_argument("--representation", "-r", default="cmac", help="keepers' representation")
     p.add_argument("--params", default="", help="JSON object of representation parameters")
     p.add_argument("--policy", default="", help="keepers act with a benchmark policy instead")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=SEED, default=0, help="run seed, in [0, 2**32)")
     p.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
     p.add_argument("--episodes", type=int, default=0, help="stop after N episodes")
     p.add_argument("--hours", type=float, default=0.0, help="stop after H simulated hours")
@@ -42,7 +43,14 @@ def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
     p.add_argument("--decision-timeout", type=float, default=1.0, help="lockstep, s")
     p.add_argument("--record", nargs="?", const="", default=None, metavar="BAG",
                    help="record to BAG (default <out>/run.mcap)")
-    p.add_argument("--out", default="", help="run directory (default runs/<UTC time>)")
+    p.add_argument("--out", default="", help="run directory: bag, checkpoints/, logs/ (default "
+                   "runs/<UTC time>); one that already holds files (an earlier run) is refused "
+                   "unless --force")
+    p.add_argument("--force", action="store_true",
+                   help="replace an earlier run in --out (and an existing --record bag): its "
+                        "bag, checkpoints/keeper_*.npz and logs/*.log are deleted before the "
+                        "run starts; other files there are left alone. There is no resuming: "
+                        "a run directory holds one run")
     p.add_argument("--restarts", type=int, default=3, help="restarts per crashed keeper")
     p.add_argument("--checkpoint-every", type=int, default=50, metavar="N",
                    help="keepers write their checkpoint every N episodes; a restarted keeper "
@@ -54,11 +62,16 @@ def build_parser(prog: str = "bringup") -> argparse.ArgumentParser:
     return p
 
 
-def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namespace:
-    """Parse and check every option before anything starts: bringup's own numbers, then each
-    child's command line with that child's own parser (representation, parameters, policy,
-    task, timeouts...), so a bad option is one line at once, not futile restarts."""
+def parse_args(argv: list[str] | None, prog: str = "bringup",
+               spell=None) -> argparse.Namespace:
+    """Parse and check every option before anything starts: bringup's own numbers, the run's
+    outputs, then each child's command line with that child's own parser (representation,
+    parameters, policy, task, timeouts...), so a bad option is one line at once, not futile
+    restarts. `spell(message)`: the error as the caller's user spells options (the launch)."""
     p = build_parser(prog)
+    if spell is not None:
+        refuse = p.error
+        p.error = lambda message: refuse(spell(message))
     args = p.parse_args(sys.argv[1:] if argv is None else argv)
     for name, low, strict in (("region_size", 0, True), ("hours", 0, False),
                               ("decision_timeout", 0, True), ("progress_every", 0, True)):
@@ -78,10 +91,54 @@ def parse_args(argv: list[str] | None, prog: str = "bringup") -> argparse.Namesp
     args.out = Path(args.out or time.strftime("runs/%Y%m%d_%H%M%S", time.gmtime()))
     if args.record == "":
         args.record = str(args.out / "run.mcap")
-    error = check_children(args)
+    error = check_outputs(args) or check_children(args)
     if error:
         p.error(error)
     return args
+
+
+def bag_files(record: str) -> list[Path]:
+    """The files the recorder writes for `--record` (its MCAP file and metadata.yaml)."""
+    from transfer_tools.bag.layout import output_files
+    return [f for f in output_files(Path(record), with_metadata=True) if f is not None]
+
+
+def check_outputs(args) -> str | None:
+    """Why the run may not write where it would (an earlier run's bag, checkpoints or logs in
+    --out, an existing bag at --record) unless --force, else None. Nothing is changed here."""
+    from keepaway_sim.outputs import OutputError, check_output_dir, check_output_file
+    try:
+        check_output_dir(args.out, force=args.force, option="--out")
+        if args.record:
+            check_output_file(args.record, force=args.force, option="--record", folder_ok=True)
+            for f in bag_files(args.record):
+                check_output_file(f, force=args.force, option="--record")
+    except OutputError as e:
+        return str(e)
+    return None
+
+
+def earlier_outputs(args) -> list[Path]:
+    """The files of an earlier run that this run would write again: its bag, keepers'
+    checkpoints, the children's logs."""
+    found = [f for f in bag_files(args.record) if f.is_file()] if args.record else []
+    found += sorted((args.out / "checkpoints").glob("keeper_*.npz"))
+    found += sorted((args.out / "logs").glob("*.log"))
+    return found
+
+
+def prepare_out(args) -> None:
+    """With --force, delete what an earlier run left where this one writes (a restarted keeper
+    must never resume from an earlier run's checkpoint; the recorder never replaces a bag)."""
+    if not args.force:
+        return
+    for f in earlier_outputs(args):
+        f.unlink(missing_ok=True)
+    if args.record:
+        from transfer_tools.bag.layout import is_bag_dir_name
+        bag = Path(args.record)
+        if is_bag_dir_name(bag) and bag.is_dir() and not any(bag.iterdir()):
+            bag.rmdir()
 
 
 def child_parsers() -> dict[str, object]:
@@ -112,8 +169,12 @@ def check_children(args) -> str | None:
     return None
 
 
-def make_children(args) -> tuple[Child, list[Child], Child | None]:
-    """The simulator, keepers and recorder of a run (not started)."""
+def make_children(args, recorder_drain_s: float = 0.0
+                  ) -> tuple[Child, list[Child], Child | None]:
+    """The simulator, keepers and recorder of a run (not started). `recorder_drain_s`: how
+    long a stopped recorder keeps recording while publishers remain: bringup stops it after
+    every other node has exited and flushed (0: nothing to wait for, and a killed keeper's stale
+    writer must not hold it); the launch stops every node at once and passes more."""
     out, logs = args.out, args.out / "logs"
     common = ["--task", args.task, "--region-size", str(args.region_size)]
     sim = Child("simulator", "keepaway_sim.ros.simulator_node", [
@@ -121,7 +182,8 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
         "--hours", str(args.hours), "--noise" if args.noise else "--no-noise",
         "--decision-timeout", str(args.decision_timeout), "--json",
         "--silent-timeout", str(args.silent_timeout),
-        "--min-subscribers", "2" if args.record else "1"], logs / "simulator.log",
+        "--min-subscribers", "2" if args.record else "1",
+        *(["--wait-recorder"] if args.record else [])], logs / "simulator.log",
         pipe_stdout=True)
     keepers = []
     for k in range(args.task_config.n_keepers):
@@ -129,14 +191,16 @@ def make_children(args) -> tuple[Child, list[Child], Child | None]:
         kargs = [*common, "--agent", agent, "--seed", str(args.seed), "--min-subscribers",
                  "2" if args.record else "1",
                  "--checkpoint-out", str(out / "checkpoints" / f"{agent}.npz"),
-                 "--checkpoint-every", str(args.checkpoint_every)]
+                 "--checkpoint-every", str(args.checkpoint_every),
+                 *(["--force"] if args.force else [])]
         kargs += ["--policy", args.policy] if args.policy else \
             ["--representation", args.representation, "--params", args.params]
         keepers.append(Child(agent, "keeper_agents.ros.keeper_node", kargs, logs / f"{agent}.log"))
     recorder = None
     if args.record:
         recorder = Child("recorder", "transfer_tools.ros.recorder_node",
-                         ["--output", args.record, "--task", args.task], logs / "recorder.log")
+                         ["--output", args.record, "--task", args.task,
+                          "--drain-timeout", str(recorder_drain_s)], logs / "recorder.log")
     return sim, keepers, recorder
 
 
@@ -203,6 +267,7 @@ def bag_topics(path: str) -> dict[str, tuple[str, int]]:
 
 def run(args) -> dict:
     """Start everything, supervise until the run ends or a signal; stop in order; summarize."""
+    prepare_out(args)
     sim, keepers, recorder = make_children(args)
     stop: list[int] = []  # the stop signals received
     for sig in STOP_SIGNALS:
@@ -329,6 +394,7 @@ def summarize(args, progress, died, keeper_rcs, rec_rc, keepers, interrupted) ->
            "hold_trend_s": hold_trend(durations), "defaulted": end.get("defaulted"),
            "received": end.get("received"), "died": died, "interrupted": interrupted,
            "restarts": {c.name: c.restarts for c in keepers}, "out": str(args.out),
+           "unacknowledged": end.get("unacknowledged") or [],
            "bag": args.record, "durations": durations}
     if args.record and rec_rc == 0:
         out["topics"] = bag_topics(args.record)
@@ -364,6 +430,8 @@ def print_summary(s: dict) -> None:
     print(f"decisions received {s['received']}, defaulted {s['defaulted']}")
     for line in s["died"]:
         print(f"died: {line}")
+    if s.get("unacknowledged"):
+        print("not acknowledged by every reader at the end: " + ", ".join(s["unacknowledged"]))
     print(f"run directory: {s['out']}")
     if s.get("bag"):
         print(f"bag: {s['bag']}")
