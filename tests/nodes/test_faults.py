@@ -99,7 +99,7 @@ def test_nn_swaps_rejected_or_accepted_never_stall_decisions(procs, ros_node):
     (["--policy", "smart"], "keeper_0: unknown policy 'smart'"),
     (["--decision-timeout", "nan"], "--decision-timeout must be a finite number > 0"),
     (["--decision-timeout", "0"], "--decision-timeout must be a finite number > 0"),
-    (["--seed", "-1"], "--seed must be >= 0"),
+    (["--seed", "-1"], "--seed: must be in [0, 2**32), got -1"),
     (["--hours", "inf"], "--hours must be a finite number >= 0"),
     (["--task", "3x2"], "task name must look like '3v2'"),
     (["--silent-timeout", "-2"], "simulator: silent_timeout_s must be in 0.0..1000000.0"),
@@ -137,14 +137,15 @@ def test_killed_keeper_rejoins_from_its_last_checkpoint(procs, tmp_path):
 def test_bringup_shows_a_keepers_fatal_error_and_stops_restarting_it(procs, tmp_path):
     out = tmp_path / "run"
     ckpt = out / "checkpoints" / "keeper_1.npz"
-    ckpt.parent.mkdir(parents=True)
-    ckpt.write_bytes(b"not a checkpoint")  # what a restarted keeper_1 would load
     proc = procs.start("bringup", "keepaway_sim.ros.bringup", "--checkpoint-every", "0",
                        "--hours", "0.2", "--out", str(out), pipe=True)
     first = proc.stdout.readline()
     pid = int(re.search(r"keeper_1 pid (\d+)", first).group(1))
     wait_for(lambda: "acting with" in (out / "logs" / "keeper_1.log").read_text(), 600,
              "keeper_1 to play")
+    # what the restarted keeper_1 will load (an --out holding files is refused at start)
+    ckpt.parent.mkdir(parents=True, exist_ok=True)
+    ckpt.write_bytes(b"not a checkpoint")
     subprocess.run(["kill", "-9", str(pid)], check=True)
     text, _ = proc.communicate(timeout=900)
     assert proc.returncode == 1
