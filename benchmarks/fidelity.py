@@ -98,8 +98,8 @@ ABLATIONS = [
     Switch("UT interception", "steady-speed interception", keepaway={"ut_intercept": False}),
     Switch("UT interceptClose", "predictCommandToInterceptBall's move only",
            keepaway={"ut_intercept_close": False}),
-    Switch("takers intercept a held ball (UT)", "takers run at a ball a keeper holds (not UT)",
-           keepaway={"taker_rush_held_ball": True}),
+    # no row for taker_rush_held_ball off (the UT takers): under server19 it can freeze a game
+    # for good, and run_episodes would never return (KeepawayParams.taker_rush_held_ball)
     Switch("UT pass follow-through", "simplified follow-through",
            keepaway={"ut_follow_through": False}),
     Switch("UT takers (marking)", "simplified marking", keepaway={"ut_takers": False}),
