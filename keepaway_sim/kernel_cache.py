@@ -65,3 +65,27 @@ def kernel_cache() -> Iterator[Path]:
         yield path
     finally:
         config.CACHE_DIR = saved
+
+
+def warm() -> None:
+    """Compile every kernel into the cache (per-cycle game, serial and parallel batched runs,
+    each perception mode), so processes started afterwards (test workers, nodes) only load it."""
+    from keepaway_sim.batched import BatchedGames
+    from keepaway_sim.game import KeepawayGame
+    from keepaway_sim.params import KeepawayParams
+
+    for perception in ("full", "server"):
+        behaviour = KeepawayParams(perception=perception)
+        game = KeepawayGame(behaviour=behaviour)
+        for _ in range(20):
+            game.step()
+        for parallel in (False, True):
+            BatchedGames(n_games=2, behaviour=behaviour, parallel=parallel).run("hand_coded", 20)
+
+
+def main() -> None:
+    """`python -c 'from keepaway_sim.kernel_cache import main; main()'` (the package imports
+    this module, so `python -m` would run it twice)."""
+    started = time.monotonic()
+    warm()
+    print(f"kernel_cache: kernels ready in {cache_dir()} ({time.monotonic() - started:.1f} s)")

@@ -38,6 +38,8 @@ if [[ $(id -u) == 0 ]] && ! command -v ip >/dev/null && command -v apt-get >/dev
   apt-get update -qq && apt-get install -y -qq iproute2 >/dev/null
 fi
 cd "$ROOT"
+# Compile the simulator's kernels once (a no-op when cached), not in every worker at the same time.
+"$VENV/bin/python" -c "from keepaway_sim.kernel_cache import main; main()"
 # The files run on KEEPAWAY_TEST_WORKERS pytest-xdist workers (default 4: a ROS test mostly waits
 # on its nodes, so four keep two cores busy), each file on one worker so that its module fixtures
 # (a graph of nodes, test hosts) start once. KEEPAWAY_TEST_WORKERS=0: one process, in order.

@@ -14,6 +14,10 @@ from transfer_tools.experiments.config import load, scenario_names, to_dict
 from transfer_tools.experiments.files import trial_paths
 from transfer_tools.experiments.runner import run
 
+# CPU-bound learning runs (the module fixture plays every scenario's quick variant): on 2 shared
+# cores beside other test workers they take several times their serial 2 minutes.
+pytestmark = pytest.mark.timeout(1800)
+
 RESUME = "ort_task_transfer"
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

@@ -87,7 +87,7 @@ class RayCluster:
         for proc in reversed(list(self.nodes.values())):
             if proc.poll() is None:
                 _killpg(proc, signal.SIGTERM)
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 5  # `ray start --block` often ignores SIGTERM: then SIGKILL
         for proc in reversed(list(self.nodes.values())):
             try:
                 proc.wait(max(0.1, deadline - time.monotonic()))

@@ -76,9 +76,11 @@ def test_nn_swaps_rejected_or_accepted_never_stall_decisions(procs, ros_node):
     procs.keepers("--representation", "cmac", "--seed", "6")
     swap = ros_node.create_client(SwapRepresentation, "/keepaway/keeper_0/swap_representation")
     assert swap.wait_for_service(timeout_sec=120)
-    # a live keeper is waited for up to the silent timeout: a stall longer than 5 s defaults
+    # a live keeper is waited for up to the silent timeout: a stall longer than 10 s defaults
+    # (torch's import on the decision thread stalled it 6-8 s on an idle machine; off it, a
+    # loaded 2-core machine still starves the decision thread of the GIL for a few seconds)
     sim = procs.sim("--seed", "6", "--hours", "5", "--decision-timeout", "5",
-                    "--silent-timeout", "5")
+                    "--silent-timeout", "10")
     sim.wait_until(lambda: len(sim.episodes) >= 3, 400, "3 episodes")
     rejected = call(swap, SwapRepresentation.Request(representation="nn",
                                                      parameters='{"bogus": 1}'), 300)
