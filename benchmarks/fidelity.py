@@ -28,10 +28,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
 
 from keepaway_sim import KeepawayParams, ServerParams, TaskConfig, run_episodes
 from keepaway_sim import layout as L
+from keepaway_sim.curve_stats import sample_mean_ci
 from keepaway_sim.params import physics_preset
 
 
@@ -122,8 +122,8 @@ class Stats:
     def of(cls, cycles: np.ndarray, reasons: np.ndarray) -> "Stats":
         s = 0.1 * np.asarray(cycles, dtype=float)
         n = s.shape[0]
-        half = float(stats.t.ppf(0.975, n - 1) * s.std(ddof=1) / np.sqrt(n))
-        return cls(n, float(s.mean()), half, float(np.median(s)), float(np.percentile(s, 10)),
+        mean, half, _ = sample_mean_ci(s)
+        return cls(n, mean, half, float(np.median(s)), float(np.percentile(s, 10)),
                    float(np.percentile(s, 90)), 100.0 * float(np.mean(reasons == L.END_BALL_OUT)))
 
 

@@ -22,7 +22,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from keeper_agents.curves import block_means, mean_ci, plot_curves, read_curve  # noqa: E402
+from keepaway_sim import curve_stats  # noqa: E402
+from keeper_agents.curves import plot_curves, read_curve  # noqa: E402
 from keeper_agents.trainer import (CYCLES_PER_HOUR, TrainConfig, evaluate_policy,  # noqa: E402
                                    make_task, train)
 
@@ -98,9 +99,9 @@ def main(argv=None) -> int:
             print("|---|---|---|---|")
             for name in ("hand_coded", "random"):
                 rows = [r for r in pols if r["policy"] == name]
-                m, ci = mean_ci(np.array([[r["mean_hold_s"]] for r in rows]))
-                baselines[name] = float(m[0])
-                print(f"| {name} | {sum(r['episodes'] for r in rows)} | {fmt_ci(m[0], ci[0])} | "
+                m, ci, _ = curve_stats.sample_mean_ci([r["mean_hold_s"] for r in rows])
+                baselines[name] = m
+                print(f"| {name} | {sum(r['episodes'] for r in rows)} | {fmt_ci(m, ci)} | "
                       f"{np.mean([r['cycles_per_s'] for r in rows]):.0f} |")
             (out / "policies.json").parent.mkdir(parents=True, exist_ok=True)
             (out / "policies.json").write_text(json.dumps(pols, indent=2))
@@ -115,8 +116,9 @@ def main(argv=None) -> int:
         sums = [json.loads((d / "summary.json").read_text()) for d in dirs]
         total = min(h.max() for h, _ in curves)
         block = args.block_hours or max(round(total / 15, 1), 0.1)
-        blocks = np.array([block_means(h, y, block, total) for h, y in curves])
-        mean, ci = mean_ci(blocks)
+        s = curve_stats.mean_ci(curve_stats.resample(curves, block,
+                                                     curve_stats.n_blocks(total, block)))
+        mean, ci = s.mean, s.half_width
         print(f"\n### {rep}{tag}: {len(dirs)} seeds, {total:.1f} sim hours each "
               f"(block = {block:g} h)\n")
         print("| block end (sim h) | hold time (s), mean ± 95% CI |")

@@ -21,9 +21,9 @@ import tempfile
 import time
 
 import numpy as np
-from scipy import stats
 
 from keepaway_sim import BatchedGames, KeepawayGame, KeepawayParams, TaskConfig, make_policy
+from keepaway_sim.curve_stats import sample_mean_ci
 
 TASKS = {"3v2": TaskConfig(3, 2), "4v3": TaskConfig(4, 3), "5v4": TaskConfig(5, 4)}
 
@@ -60,9 +60,8 @@ def batched(task: TaskConfig, n_games: int, parallel: bool, seconds: float,
 
 
 def mean_ci(xs: list[float]) -> tuple[float, float]:
-    a = np.asarray(xs)
-    half = stats.t.ppf(0.975, len(a) - 1) * a.std(ddof=1) / np.sqrt(len(a)) if len(a) > 1 else 0
-    return float(a.mean()), float(half)
+    mean, half, _ = sample_mean_ci(xs)
+    return mean, (0.0 if np.isnan(half) else half)
 
 
 def cold_compile_seconds() -> float:

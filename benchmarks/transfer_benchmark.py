@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from keepaway_sim import TaskConfig
+from keepaway_sim.curve_stats import sample_mean_ci
 from keeper_agents.representations import make_representation
 from keeper_agents.trainer import TrainConfig, train
 from transfer_tools.methods import transfer
@@ -134,9 +135,7 @@ def main(argv=None) -> int:
                                     seed=100 + seed))
         holds.append({"case": case.label, "tuples": n, "after": after,
                       "untrained": untrained, "source": source})
-        print(f"| {case.label} | {np.mean(after):.2f} +- {np.std(after):.2f} | "
-              f"{np.mean(untrained):.2f} +- {np.std(untrained):.2f} | "
-              f"{np.mean(source):.2f} +- {np.std(source):.2f} |", flush=True)
+        print(f"| {case.label} | {_ci(after)} | {_ci(untrained)} | {_ci(source)} |", flush=True)
     with open(args.json, "w") as f:
         json.dump({"args": vars(args), "training": rows, "hold_time": holds}, f, indent=1)
     print("\n| case | tuples | offline s | fit |\n|---|---|---|---|")
@@ -144,11 +143,17 @@ def main(argv=None) -> int:
         fit = ", ".join(f"{k} {v:.3g}" for k, v in r["fit"].items())
         print(f"| {r['case']} | {r['tuples']} | {r['seconds']:.1f} | {fit} |")
     print(f"\n| case | after transfer (s) | untrained target (s) | source (s) |  "
-          f"({args.seeds} seeds x {args.episodes} episodes, {sizes[0]} tuples)\n|---|---|---|---|")
+          f"(mean +- 95% t-CI over {args.seeds} seeds x {args.episodes} episodes, {sizes[0]} "
+          f"tuples)\n|---|---|---|---|")
     for h in holds:
-        f = lambda v: f"{np.mean(v):.2f} +- {np.std(v):.2f}"  # noqa: E731
-        print(f"| {h['case']} | {f(h['after'])} | {f(h['untrained'])} | {f(h['source'])} |")
+        print(f"| {h['case']} | {_ci(h['after'])} | {_ci(h['untrained'])} | {_ci(h['source'])} |")
     return 0
+
+
+def _ci(values: list[float]) -> str:
+    """mean +- 95% t-interval half-width over seeds (keepaway_sim.curve_stats)."""
+    mean, half, _ = sample_mean_ci(values)
+    return f"{mean:.2f} +- {half:.2f}"
 
 
 if __name__ == "__main__":

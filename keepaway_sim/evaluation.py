@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import stats
 
 from keepaway_sim import layout as L
+from keepaway_sim.curve_stats import sample_mean_ci
 from keepaway_sim.batched import run_episodes
 from keepaway_sim.task import TaskConfig
 
@@ -39,9 +39,9 @@ def summarize(cycles: np.ndarray, end_reason: np.ndarray) -> HoldSummary:
     if n == 0:
         raise ValueError("no episodes to summarize")
     std = float(secs.std(ddof=1)) if n > 1 else 0.0
-    half = float(stats.t.ppf(0.975, n - 1) * std / np.sqrt(n)) if n > 1 else float("nan")
+    mean, half, _ = sample_mean_ci(secs)
     reason = np.asarray(end_reason)
-    return HoldSummary(n, float(secs.mean()), half, std, float(np.mean(reason == L.END_BALL_OUT)),
+    return HoldSummary(n, mean, half, std, float(np.mean(reason == L.END_BALL_OUT)),
                        float(np.mean(reason == L.END_TAKEN)))
 
 

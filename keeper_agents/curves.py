@@ -1,4 +1,4 @@
-"""Learning curves: CSV reading, per-block means, mean and 95% CI over seeds, and plotting."""
+"""Trainer learning curves: CSV reading and plotting (statistics in keepaway_sim.curve_stats)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,8 @@ import csv
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
+
+from keepaway_sim import curve_stats
 
 
 def read_curve(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
@@ -19,29 +20,6 @@ def read_curve(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
             np.array([float(r["hold_time_s"]) for r in rows]))
 
 
-def block_means(hours: np.ndarray, holds: np.ndarray, block_hours: float,
-                total_hours: float | None = None) -> np.ndarray:
-    """Mean hold time of the episodes ending in each block [i*b, (i+1)*b) (NaN if none)."""
-    total = float(total_hours if total_hours is not None else hours.max(initial=0.0))
-    n = max(int(np.ceil(total / block_hours - 1e-9)), 1)
-    idx = np.minimum((hours / block_hours).astype(int), n - 1)
-    sums = np.bincount(idx, holds, minlength=n)[:n]
-    counts = np.bincount(idx, minlength=n)[:n]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
-
-
-def mean_ci(blocks: np.ndarray, level: float = 0.95) -> tuple[np.ndarray, np.ndarray]:
-    """Per-column mean over seeds (rows) and the half-width of its Student-t 95% interval."""
-    blocks = np.atleast_2d(blocks)
-    n = blocks.shape[0]
-    mean = np.nanmean(blocks, axis=0)
-    if n < 2:
-        return mean, np.full_like(mean, np.nan)
-    sem = np.nanstd(blocks, axis=0, ddof=1) / np.sqrt(n)
-    return mean, sem * stats.t.ppf(0.5 + level / 2, n - 1)
-
-
 def plot_curves(groups: dict[str, list[str | Path]], out_png: str | Path, block_hours: float,
                 baselines: dict[str, float] | None = None, title: str = "") -> Path:
     """Mean +- 95% CI per block for each labelled group of curve CSVs (one per seed)."""
@@ -51,13 +29,14 @@ def plot_curves(groups: dict[str, list[str | Path]], out_png: str | Path, block_
     fig, ax = plt.subplots(figsize=(7, 4.2))
     for label, paths in groups.items():
         curves = [read_curve(p) for p in paths]
-        total = min(h.max(initial=0.0) for h, _ in curves)
-        blocks = np.array([block_means(h, y, block_hours, total) for h, y in curves])
-        mean, ci = mean_ci(blocks)
-        x = (np.arange(len(mean)) + 0.5) * block_hours
-        line, = ax.plot(x, mean, label=f"{label} (n={len(paths)})")
+        total = min(h.max(initial=0.0) for h, _ in curves)  # blocks every seed reaches
+        blocks = curve_stats.resample(curves, block_hours,
+                                      curve_stats.n_blocks(total, block_hours))
+        s = curve_stats.mean_ci(blocks)
+        x = (np.arange(len(s.mean)) + 0.5) * block_hours
+        line, = ax.plot(x, s.mean, label=f"{label} (n={len(paths)})")
         if len(paths) > 1:
-            ax.fill_between(x, mean - ci, mean + ci, alpha=0.25, color=line.get_color())
+            ax.fill_between(x, s.low, s.high, alpha=0.25, color=line.get_color())
     for label, value in (baselines or {}).items():
         ax.axhline(value, linestyle="--", color="grey", linewidth=1)
         ax.annotate(label, (0, value), xytext=(2, 3), textcoords="offset points", fontsize=8)

@@ -194,8 +194,13 @@ class _Progress:
 
 
 def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = False,
-          representations: list[Representation] | None = None) -> TrainResult:
-    """Train keepers for cfg.hours simulated hours; writes curve/config/checkpoints to out_dir."""
+          representations: list[Representation] | None = None,
+          after_episode: Callable[[float, list[Representation]], None] | None = None
+          ) -> TrainResult:
+    """Train keepers for cfg.hours simulated hours; writes curve/config/checkpoints to out_dir.
+
+    after_episode(end hours, representations) runs after every episode's learning (e.g. to
+    evaluate each NEAT generation's champion on a game of its own)."""
     task = make_task(cfg)
     reps = representations or build_representations(cfg, task)
     n = task.n_keepers
@@ -225,6 +230,8 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
                                notify=not cfg.shared or k == 0)
 
     def on_episode(hours, episode, hold):
+        if after_episode is not None:
+            after_episode(hours, reps)
         if writer is not None:
             writer.row(hours, episode, hold)
         bar.update(hours, hold)

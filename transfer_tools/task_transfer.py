@@ -1,9 +1,11 @@
 """ORT task transfer (Taylor & Stone 2007, Algorithm 2d): 3v2 -> 4v3 through inter-task mappings.
 
 Recorded source-task tuples are mapped into the target task: each target state variable is built
-from its mapped source variable (rho_X) and each target action takes the value of the source
-action it maps to (rho_A). Values are the recorded Q-values where present, else the returns of
-Algorithm 2c. The target trains offline for several passes (5 in the paper), then on-line.
+from its mapped source variable (rho_X), and by default a tuple trains the target actions that
+map to the recorded source action (its images under rho_A), each with that action's value, as
+the reference describes 2d (`all_actions=True` trains every target action, the old default).
+Values are the recorded Q-values where present, else the returns of Algorithm 2c. The target
+trains offline for several passes (5 in the paper), then on-line.
 The same function transfers task and representation at once (e.g. 3v2 `cmac` -> 4v3 `rbf`).
 """
 from __future__ import annotations
@@ -33,7 +35,7 @@ class TaskTransferParams:
     mapping: str | None = None  # mapping file or bundled name; None = <source>_to_<target>
     passes: int = 5  # passes over the mapped tuples (the paper: 5)
     values: str = "auto"  # q: recorded Q-values; returns: 2c returns; auto: q if recorded
-    all_actions: bool = True  # train every target action (False: those mapping to the chosen)
+    all_actions: bool = False  # False: the recorded action's images under rho_A; True: all
     factor: float = 0.9  # non-chosen action factor when values are returns
     holdout: float = 0.1  # fraction of tuples held out to measure the fit
     seed: int = 0  # seeds the held-out split

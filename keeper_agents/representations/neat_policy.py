@@ -187,6 +187,9 @@ class NeatPolicy(Representation):
         self._py_state = random.Random(self.seed).getstate()
         with self._neat_random():
             self.population = neat.Population(self.config)
+        self.fitness_scale = "online"
+        """what the population's fitness measures: "online" (mean hold time, s) or "offline"
+        (ORT 2b's matched-action counts, until the first on-line evaluation resets it)"""
         self._start_generation()
 
     # NEAT's randomness, isolated ---------------------------------------------------------
@@ -251,6 +254,8 @@ class NeatPolicy(Representation):
     def end_episode(self, duration_cycles: int) -> None:
         if not self.explore:
             return
+        if self.fitness_scale != "online":
+            self.forget_fitness()
         self.fitness_sum += duration_cycles * CYCLE_S
         self.episodes_done += 1
         if self.episodes_done < self.params.episodes_per_genome:
@@ -270,7 +275,10 @@ class NeatPolicy(Representation):
         self._start_generation()
 
     def evolve_offline(self, fitness: Callable[[PolicyFn], float], generations: int) -> float:
-        """Offline NEAT (ORT 2b): fitness(policy) for every genome, `generations` times."""
+        """Offline NEAT (ORT 2b): fitness(policy) for every genome, `generations` times.
+
+        The population keeps its offline champion (for greedy play right after transfer) until
+        on-line evaluation starts, which forgets the offline fitness (forget_fitness)."""
         best = -np.inf
 
         def evaluate(genomes, config):
@@ -280,7 +288,23 @@ class NeatPolicy(Representation):
                 best = max(best, g.fitness)
         for _ in range(int(generations)):
             self._advance(evaluate)
+        self.fitness_scale = "offline"
         return float(best)
+
+    def forget_fitness(self) -> None:
+        """Hand-over from offline to on-line fitness: drop every fitness value, the best genome
+        and the species' stagnation history, so neither champion selection nor stagnation
+        compares hold times (s) with matched-action counts. The genomes and species stay."""
+        pop = self.population
+        pop.best_genome = None
+        for g in pop.population.values():
+            g.fitness = None
+        for sp in pop.species.species.values():
+            sp.fitness = sp.adjusted_fitness = None
+            sp.fitness_history = []
+            sp.last_improved = pop.generation
+        self.fitness_scale = "online"
+        self._net = None
 
     # persistence ---------------------------------------------------------------------------
     def state_arrays(self) -> dict[str, np.ndarray]:
@@ -292,7 +316,7 @@ class NeatPolicy(Representation):
         return {**super().state_json(), "py_random": list(self._py_state),
                 "generation": pop.generation, "order": self.order, "current": self.current,
                 "episodes_done": self.episodes_done, "fitness_sum": self.fitness_sum,
-                "explore": self.explore,
+                "explore": self.explore, "fitness_scale": self.fitness_scale,
                 "genomes": [genome_to_json(g) for _, g in sorted(pop.population.items())],
                 "best": genome_to_json(best) if best is not None else None}
 
@@ -316,4 +340,5 @@ class NeatPolicy(Representation):
         self.episodes_done = int(state["episodes_done"])
         self.fitness_sum = float(state["fitness_sum"])
         self.explore = bool(state["explore"])
+        self.fitness_scale = str(state.get("fitness_scale", "online"))
         self._restore_rng(state)

@@ -125,3 +125,33 @@ def test_offline_evolution_agrees_with_the_per_row_path(task, monkeypatch):
                                   or float(seen[-1]), 4)
         runs.append((seen, best, genome_to_json(rep.champion())))
     assert runs[0] == runs[1] and runs[0][1] > 0
+
+
+def test_online_evolution_after_offline_forgets_the_offline_fitness(task, states):
+    """ORT 2b hand-over: the offline champion (fitness = matched actions, here 500 and up) must
+    not stay the best genome, nor its scale the species' stagnation history, once on-line
+    evaluation (fitness = mean hold time, s) starts."""
+    rep = make_representation("neat", task, SMALL, seed=2)
+    counts = iter(range(500, 10_000))
+    rep.evolve_offline(lambda policy: float(next(counts)), generations=3)
+    offline_champion = rep.champion()
+    assert offline_champion.fitness >= 500 and rep.fitness_scale == "offline"
+    rep.explore = False  # greedy play right after transfer: the imitation champion
+    assert rep.policy(rep.champion())(states[:5]).tolist() == [rep.act(s) for s in states[:5]]
+    rep.explore = True
+    genomes = dict(rep.population.population)  # generation 3, evaluated on-line below
+    for i in range(SMALL["pop_size"] * SMALL["episodes_per_genome"]):
+        rep.end_episode(30 + 7 * i)
+        if i == 0:
+            assert rep.fitness_scale == "online" and rep.champion() is None
+    assert rep.generation == 4
+    online = [g.fitness for g in genomes.values()]
+    assert all(f < 20 for f in online)  # every genome of generation 3 has an on-line fitness
+    champion = rep.champion()
+    assert champion is not offline_champion and champion in genomes.values()
+    assert champion.fitness == pytest.approx(max(online))
+    for sp in rep.population.species.species.values():
+        assert all(f < 20 for f in sp.fitness_history)  # only hold times (s)
+    restored = make_representation("neat", task, SMALL, seed=2)
+    restored.restore({}, rep.state_json())
+    assert restored.fitness_scale == "online"

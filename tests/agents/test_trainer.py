@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from keeper_agents.cli.train import main
-from keeper_agents.curves import block_means, mean_ci, read_curve
+from keeper_agents.curves import read_curve
+from keepaway_sim.curve_stats import block_means, mean_ci
 from keeper_agents.representations import load_representation
 from keeper_agents.trainer import TrainConfig, train
 
@@ -65,10 +66,10 @@ def test_cli_rejects_bad_requests(tmp_path, capsys):
 
 
 def test_block_statistics():
-    hours = np.array([0.1, 0.4, 0.6, 1.7, 1.9])
-    holds = np.array([1.0, 3.0, 5.0, 7.0, 9.0])
-    blocks = block_means(hours, holds, 0.5, 2.0)
+    hours = np.array([0.1, 0.4, 0.6, 1.7, 1.9, 2.3])  # 2.3 h: past the last block, dropped
+    holds = np.array([1.0, 3.0, 5.0, 7.0, 9.0, 99.0])
+    blocks = block_means(hours, holds, 0.5, 4)
     assert blocks[[0, 1, 3]].tolist() == [2.0, 5.0, 8.0] and np.isnan(blocks[2])
-    mean, ci = mean_ci(np.array([[1.0, 2.0], [3.0, 2.0]]))
-    assert mean.tolist() == [2.0, 2.0] and ci[1] == 0.0
-    assert ci[0] == pytest.approx(12.706 * 1.0, rel=1e-3)  # t(0.975, 1) * sem
+    s = mean_ci(np.array([[1.0, 2.0], [3.0, 2.0]]))
+    assert s.mean.tolist() == [2.0, 2.0] and s.half_width[1] == 0.0
+    assert s.half_width[0] == pytest.approx(12.706 * 1.0, rel=1e-3)  # t(0.975, 1) * sem

@@ -66,7 +66,11 @@ def test_quick_run_writes_well_formed_results(quick_runs, name):
             assert np.all(np.diff(total) > 0)  # episodes in time order across phases
             target = [r for r in rows if r["phase"] == "target"]
             hours = float(target[-1]["phase_hours"])
-            assert arm.target.hours - 0.02 < hours <= arm.target.hours  # last finished episode
+            if meta["info"].get("curve") == "champion":  # one point per generation's champion
+                assert len(target) == meta["info"]["generations"] >= 2
+                assert 0 < hours <= arm.target.hours
+            else:
+                assert arm.target.hours - 0.02 < hours <= arm.target.hours  # last episode
             assert float(target[0]["total_hours"]) == pytest.approx(
                 meta["offset_hours"] + float(target[0]["phase_hours"]))
             assert all(float(r["hold_time_s"]) > 0 for r in rows)

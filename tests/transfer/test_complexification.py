@@ -100,3 +100,72 @@ def test_non_tiled_representations_are_rejected(source):
     other = make_representation("cmac", TaskConfig(4, 3), {"table_size": 1024}, seed=0)
     with pytest.raises(TransferError, match="differ in task"):
         complexify(source, other)
+
+
+def _expected_q(target, source, before, was_set, s):
+    """Algorithm 1 by hand: set weights keep their values, unset ones get mean(W_source)."""
+    q = []
+    for a in range(3):
+        idx = target.active_weights(s, a)
+        fill = np.mean(source.weights[source.active_weights(s, a)])
+        w = np.where(was_set[idx], before[idx], fill)
+        q.append(np.mean(w))  # a CMAC's Q: the mean of its active weights
+    return np.array(q)
+
+
+@pytest.mark.parametrize("name, params", [
+    ("cmac2d", {"n_tilings": 4, "pairs": ((0, 1), (2, 3), (11, 12)), "table_size": 2 ** 22}),
+    ("cmac", {"n_tilings": 8, "tile_widths": tuple(WIDTHS / 2), "table_size": 2 ** 22}),
+])
+def test_first_touch_of_a_state_sharing_tiles_with_a_learned_one(source, name, params):
+    """s2 differs from s1 in variable 0 only, so it shares every tile not involving it. After
+    s1 was filled and learned, Q(s2) uses s1's learned weights as they are and fills only the
+    unset ones with the average of the source's W(s2, a): not the source's Q(s2)."""
+    target = complexified(source, name, params, seed=2)
+    s1 = separated_states(1)[0]
+    s2 = s1.copy()
+    s2[0] += 5 * WIDTHS[0]
+    target.q_values(s1)
+    for _ in range(3):
+        target.learn(s1, 1, 90.0, None, None)  # move s1's weights away from the source
+    shared = [set(target.active_weights(s1, a).tolist()) & set(target.active_weights(s2, a)
+                                                               .tolist()) for a in range(3)]
+    assert all(shared) and all(len(sh) < target.active_weights(s2, 0).size for sh in shared)
+    before, was_set = target.weights.copy(), target.is_set.copy()
+    expected = _expected_q(target, source, before, was_set, s2)
+    q2 = target.q_values(s2)
+    np.testing.assert_allclose(q2, expected, rtol=1e-12)
+    assert abs(q2[1] - source.q_values(s2)[1]) > 1e-6  # learned shared weights kept: not Q_src
+    np.testing.assert_array_equal(target.weights[was_set], before[was_set])  # never overwritten
+    newly = target.is_set & ~was_set
+    for a in range(3):
+        idx = target.active_weights(s2, a)
+        fresh = idx[~was_set[idx]]
+        assert target.is_set[idx].all() and newly[fresh].all()
+        np.testing.assert_allclose(target.weights[fresh],
+                                   np.mean(source.weights[source.active_weights(s2, a)]))
+    assert int(newly.sum()) == len({int(i) for a in range(3) for i in
+                                    target.active_weights(s2, a) if not was_set[i]})
+    # a state whose weights are all set already: nothing is filled, Q is the learned mean
+    n_set = int(target.is_set.sum())
+    np.testing.assert_allclose(target.q_values(s2), q2, rtol=1e-12)
+    assert int(target.is_set.sum()) == n_set
+
+
+def test_fill_is_the_plain_average_of_w_not_the_sources_q():
+    """An rbf source weighs its active weights by distance: Algorithm 1's "average of W" is the
+    unweighted mean of the weights it uses, which differs from its Q(s, a)."""
+    rng = np.random.default_rng(3)
+    src = make_representation("rbf", TASK, {"n_tilings": 4, "table_size": 2 ** 16}, seed=1)
+    for _ in range(300):
+        src.update_toward(rng.uniform(0, 20, 13), int(rng.integers(3)), float(rng.uniform(0, 80)))
+    target = complexified(src, "cmac", {"n_tilings": 8, "table_size": 2 ** 22}, seed=2)
+    s = rng.uniform(0, 20, 13)
+    q = target.q_values(s)
+    for a in range(3):
+        w = src.weights[src.active_weights(s, a)]
+        assert q[a] == pytest.approx(np.mean(w), rel=1e-12)
+    assert not np.allclose(q, src.q_values(s))
+    by_q = complexified(src, "cmac", {"n_tilings": 8, "table_size": 2 ** 22}, seed=2,
+                            rule="q")
+    np.testing.assert_allclose(by_q.q_values(s), src.q_values(s), rtol=1e-12)

@@ -150,7 +150,7 @@ def test_2d_mapped_examples_train_the_matching_actions():
     assert len(every) == 16
     np.testing.assert_array_equal(every.targets[:4], [1.0, 2.0, 3.0, 3.0])
     np.testing.assert_array_equal(every.states[0], s3[0][REFERENCE_STATE_MAP])
-    chosen = mapped_examples(exp, m, TaskTransferParams(all_actions=False))
+    chosen = mapped_examples(exp, m, TaskTransferParams())  # the default: the reference's rule
     assert chosen.actions.tolist() == [0, 1, 2, 3, 2, 3]  # Pass2 trains Pass2 and Pass3
     assert chosen.targets.tolist() == [1.0, 2.0, 3.0, 3.0, 3.0, 3.0]
     result = transfer("task", target, table(random_states(200, 8), np.zeros(200, int),

@@ -1,5 +1,6 @@
 """A finished run's statistics: per-arm block curves (target and total time), per-comparison
-Welch tests, significant spans, time to threshold and the paper's claims checked.
+Welch tests (raw and Holm-adjusted p), significant spans, time to threshold and the paper's
+claims checked (rules: transfer_tools.experiments.verdicts; conventions: keepaway_sim.curve_stats).
 
 Target time: hours of on-line target learning. Total time: hours since the trial started,
 source training and tuple collection included; the source's own episodes are part of the
@@ -14,9 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from transfer_tools.experiments import stats
+from keepaway_sim import curve_stats as stats
 from transfer_tools.experiments.config import Scenario
 from transfer_tools.experiments.files import read_trial
+from transfer_tools.experiments.verdicts import check_claim
 
 AXES = ("target", "total")
 
@@ -32,10 +34,10 @@ def arm_blocks(sc: Scenario, out: Path) -> dict[str, dict[str, np.ndarray]]:
     trials = {arm.name: [read_trial(out, arm.name, i) for i in range(sc.trials)]
               for arm in sc.arms}
     total_h = max(float(t["total_hours"].max(initial=0.0)) for ts in trials.values() for t in ts)
-    n_total = max(int(math.ceil(total_h / b - 1e-9)), 1)
+    n_total = stats.n_blocks(total_h, b)
     result = {}
     for arm in sc.arms:
-        n_target = max(int(math.ceil(arm.target.hours / b - 1e-9)), 1)
+        n_target = stats.n_blocks(arm.target.hours, b)
         rows = {"target": [], "total": []}
         for t in trials[arm.name]:
             tgt = t["phase"] == "target"
@@ -66,20 +68,22 @@ def compare(sc: Scenario, blocks: dict, transfer: str, baseline: str) -> dict[st
         n = min(x.shape[1], y.shape[1])
         x, y = x[:, :n], y[:, :n]
         sx, sy = stats.mean_ci(x), stats.mean_ci(y)
-        _, p = stats.welch(x, y)
+        tests = stats.block_tests(x, y)
         spans = stats.significant_spans(x, y, b, sc.alpha)
         first = int(np.flatnonzero(~np.isnan(sx.mean))[0]) if np.any(~np.isnan(sx.mean)) else 0
+        diff, low, high = stats.welch_diff_ci(x[:, -1], y[:, -1], level=1.0 - 2.0 * sc.alpha)
         d: dict[str, Any] = {
             "blocks": n,
             "transfer_first_s": _first(sx.mean), "baseline_first_s": _first(sy.mean),
-            "first_block_p": _num(p[first]) if n else None,
+            "first_block_p": _num(tests.p[first]) if n else None,
+            "first_block_p_holm": _num(tests.p_holm[first]) if n else None,
             "transfer_final_s": _num(sx.mean[-1]), "baseline_final_s": _num(sy.mean[-1]),
-            "final_block_p": _num(p[-1]),
+            "final_block_p": _num(tests.p[-1]), "final_block_p_holm": _num(tests.p_holm[-1]),
+            "final_diff_s": _num(diff), "final_diff_low_s": _num(low),
+            "final_diff_high_s": _num(high),
             "significant_spans": [[s.start_h, s.end_h, s.better] for s in spans],
-            "better_until_h": None,
+            "better_until_h": stats.better_until(spans, first * b),
         }
-        if spans and spans[0].better == "transfer" and spans[0].start_h <= first * b + 1e-9:
-            d["better_until_h"] = spans[0].end_h
         if sc.threshold_s is not None:
             for side, s in (("transfer", sx), ("baseline", sy)):
                 d[f"{side}_threshold_h"] = stats.time_to_threshold(s.mean, sc.threshold_s, b)
@@ -87,36 +91,6 @@ def compare(sc: Scenario, blocks: dict, transfer: str, baseline: str) -> dict[st
                     s.mean, sc.threshold_s, b, interpolate=False)
         out[axis] = d
     return out
-
-
-def check_claim(claim, comp: dict[str, Any], quick: bool) -> dict[str, Any]:
-    """Our value for a claim's metric and a verdict: agree, differ or not assessed."""
-    tg, tt = comp["target"], comp["total"]
-    ours: Any = None
-    verdict = "differ"
-    if claim.metric == "starts_higher":
-        ours = [tg["transfer_first_s"], tg["baseline_first_s"], tg["first_block_p"]]
-        ok = ours[0] is not None and ours[1] is not None and ours[0] > ours[1]
-        sig = ours[2] is not None and ours[2] < 0.05
-        verdict = "agree" if ok and sig else ("agree (not significant)" if ok else "differ")
-    elif claim.metric == "better_until_h":
-        ours = tg["better_until_h"]
-        verdict = "agree" if ours is not None else "differ"
-    elif claim.metric == "final_not_worse":
-        ours = [tg["transfer_final_s"], tg["baseline_final_s"], tg["final_block_p"]]
-        worse = ours[2] is not None and ours[2] < 0.05 and ours[0] < ours[1]
-        verdict = "differ" if worse else "agree"
-    elif claim.metric in ("threshold_total_h", "threshold_target_h"):
-        d = tt if claim.metric == "threshold_total_h" else tg
-        ours = [d.get("transfer_threshold_h"), d.get("baseline_threshold_h")]
-        if ours[0] is None:
-            verdict = "differ" if ours[1] is not None else "not reached"
-        else:
-            verdict = "agree" if ours[1] is None or ours[0] < ours[1] else "differ"
-    if quick:
-        verdict = "not assessed (quick run)"
-    return {"text": claim.text, "metric": claim.metric, "paper": claim.paper, "ours": ours,
-            "verdict": verdict}
 
 
 def summarize(sc: Scenario, out: Path, quick: bool) -> dict[str, Any]:
@@ -129,7 +103,7 @@ def summarize(sc: Scenario, out: Path, quick: bool) -> dict[str, Any]:
         arms[arm.name] = {"trials": sc.trials, "first_block_s": _first(s.mean),
                           "final_block_s": _num(s.mean[-1]),
                           "final_block_ci": _num(s.half_width[-1])}
-    claims = [check_claim(c, comps[c.comparison], quick) for c in sc.claims]
+    claims = [check_claim(c, comps[c.comparison], sc.alpha, quick) for c in sc.claims]
     return {"scenario": sc.name, "quick": quick, "trials": sc.trials,
             "block_hours": sc.block_hours, "threshold_s": sc.threshold_s, "alpha": sc.alpha,
             "arms": arms, "comparisons": comps, "claims": claims}, blocks

@@ -32,6 +32,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=number("[1, 100000]", integer=True),
                    help="override the number of trials")
     p.add_argument("--seed", type=SEED, help="override the base seed")
+    p.add_argument("--champion-episodes", type=number("[0, 1000000]", integer=True),
+                   metavar="N", help="override the scenario's champion_episodes: neat targets "
+                   "plot each generation's champion over N greedy episodes (the paper: 1000; "
+                   "0: the on-line episodes)")
     p.add_argument("--workers", type=number("[1, 4096]", integer=True),
                    default=os.cpu_count() or 1,
                    help="parallel trials (1 = in this process); default: all cores")
@@ -57,7 +61,8 @@ def main(argv: list[str] | None = None) -> int:
             raise ValueError(f"--out {out}: already holds files but no experiment's "
                              f"config.yaml (not an earlier run to continue); choose a new or "
                              f"empty folder")
-        overrides = {k: v for k, v in (("trials", args.trials), ("seed", args.seed))
+        overrides = {k: v for k, v in (("trials", args.trials), ("seed", args.seed),
+                                       ("champion_episodes", args.champion_episodes))
                      if v is not None}
         if overrides:
             sc = validate(dataclasses.replace(sc, **overrides))

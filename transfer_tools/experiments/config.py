@@ -102,7 +102,7 @@ class Comparison:
 class Claim:
     """One of the paper's claims and the metric that checks it."""
 
-    LIMITS: ClassVar[dict[str, str]] = {"comparison": "[0, 1000]"}
+    LIMITS: ClassVar[dict[str, str]] = {"comparison": "[0, 1000]", "tolerance": "[0, 10]"}
     """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     text: str
@@ -113,6 +113,12 @@ class Claim:
     """index into comparisons"""
     paper: float | None = None
     """the paper's number for the metric, if it gives one"""
+    tolerance: float = 0.2
+    """relative tolerance: ours agrees if within tolerance * paper of the paper's number; for
+    final_not_worse the non-inferiority margin as a share of baseline's last block
+    (transfer_tools.experiments.verdicts states every rule)"""
+    paper_is_bound: bool = False
+    """the paper's number is an upper bound ("under 100 h"): ours agrees if it is at most that"""
 
 
 @dataclass(frozen=True)
@@ -121,7 +127,7 @@ class Scenario:
 
     LIMITS: ClassVar[dict[str, str]] = {"trials": "[1, 100000]", "seed": "[0, 2**63]",
                                         "block_hours": "(0, 100000]", "threshold_s": "(0, 1e6]",
-                                        "alpha": "(0, 1)"}
+                                        "alpha": "(0, 0.5)", "champion_episodes": "[0, 1000000]"}
     """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     name: str
@@ -141,7 +147,13 @@ class Scenario:
     threshold_s: float | None = None
     """hold-time threshold (s) for time-to-threshold"""
     alpha: float = 0.05
-    """significance level of the per-block Welch tests"""
+    """significance level of the per-block Welch tests (Holm-adjusted over a comparison's
+    blocks)"""
+    champion_episodes: int = 0
+    """the paper's NEAT protocol: > 0 makes a neat target's curve each generation's champion
+    played greedily for this many episodes (the paper: 1,000), at the simulated hours of
+    on-line training when the generation ended; these episodes are not training time.
+    0: the curve is the on-line episodes"""
     claims: list[Claim] = field(default_factory=list)
     """the paper's claims checked in the report"""
     quick: dict | None = None
@@ -262,7 +274,7 @@ def _check_arm(arm: ArmSpec, where: str) -> None:
 def validate(sc: Scenario) -> Scenario:
     """Semantic checks beyond types; ValueError names the field and what is valid."""
     safe_name(sc.name, "scenario name")  # used as a file name inside --out
-    for name in ("trials", "seed"):  # also checked here: the CLI overrides them
+    for name in ("trials", "seed", "champion_episodes"):  # also here: the CLI overrides them
         check_number(getattr(sc, name), f"{sc.name}.{name}", Scenario.LIMITS[name], integer=True)
     if not sc.arms:
         raise ValueError(f"{sc.name}.arms: at least one arm is needed")

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from keepaway_sim.outputs import atomic_path
-from transfer_tools.experiments import stats
+from keepaway_sim import curve_stats as stats
 from transfer_tools.experiments.analysis import AXES
 from transfer_tools.experiments.config import Scenario
 from transfer_tools.experiments.files import write_rows
@@ -66,12 +66,12 @@ def write_tables(sc: Scenario, blocks: dict, out: Path) -> list[Path]:
         for axis in AXES:
             x, y = blocks[c.transfer][axis], blocks[c.baseline][axis]
             n = min(x.shape[1], y.shape[1])
-            t, p = stats.welch(x[:, :n], y[:, :n])
+            r = stats.block_tests(x[:, :n], y[:, :n])
             for j in range(n):
-                rows.append([c.transfer, c.baseline, axis, round((j + 1) * b, 9), _f(t[j]),
-                             _f(p[j]), bool(p[j] < sc.alpha)])
-    tests = out / "tests.csv"
-    write_rows(tests, ["transfer", "baseline", "axis", "block_end_h", "welch_t", "p",
+                rows.append([c.transfer, c.baseline, axis, round((j + 1) * b, 9), _f(r.t[j]),
+                             _f(r.p[j]), _f(r.p_holm[j]), bool(r.p_holm[j] < sc.alpha)])
+    tests = out / "tests.csv"  # significant: Holm-adjusted p < alpha (keepaway_sim.curve_stats)
+    write_rows(tests, ["transfer", "baseline", "axis", "block_end_h", "welch_t", "p", "p_holm",
                        "significant"], rows)
     return [curves, tests]
 

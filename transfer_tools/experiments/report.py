@@ -91,24 +91,28 @@ def section(run: Path, img_dir: Path, doc_dir: Path) -> str:
     out += ["", f"![{name}]({rel}/{stem}.png)", "",
             f"Per-block means and CIs: [{stem}_curves.csv]({rel}/{stem}_curves.csv); "
             f"per-block tests: [{stem}_tests.csv]({rel}/{stem}_tests.csv).", "",
-            "| transfer (T) vs baseline (B) | axis | first block T / B (p) | last block T / B (p)"
-            " | time to threshold T / B | significant spans |", "|---|---|---|---|---|---|"]
+            "| transfer (T) vs baseline (B) | axis | first block T / B (p; Holm p) | last block "
+            "T / B (p; Holm p) | time to threshold T / B | significant spans (Holm) |",
+            "|---|---|---|---|---|---|"]
     for comp in summary["comparisons"]:
         for axis in ("target", "total"):
             d = comp[axis]
             out.append(
                 f"| {comp['transfer']} vs {comp['baseline']} | {axis} | "
                 f"{_fmt(d['transfer_first_s'])} / {_fmt(d['baseline_first_s'])} "
-                f"({_p(d['first_block_p'])}) | {_fmt(d['transfer_final_s'])} / "
-                f"{_fmt(d['baseline_final_s'])} ({_p(d['final_block_p'])}) | "
+                f"({_p(d['first_block_p'])}; {_p(d.get('first_block_p_holm'))}) | "
+                f"{_fmt(d['transfer_final_s'])} / {_fmt(d['baseline_final_s'])} "
+                f"({_p(d['final_block_p'])}; {_p(d.get('final_block_p_holm'))}) | "
                 f"{_fmt(d.get('transfer_threshold_h'), ' h')} / "
                 f"{_fmt(d.get('baseline_threshold_h'), ' h')} | "
                 f"{_spans(d['significant_spans'])} |")
     if summary["claims"]:
-        out += ["", "| paper's claim | paper | ours | verdict |", "|---|---|---|---|"]
+        out += ["", "Verdict rules: transfer_tools/experiments/verdicts.py (also in the notes).",
+                "", "| paper's claim | paper | ours | verdict | read from |",
+                "|---|---|---|---|---|"]
         for c in summary["claims"]:
             out.append(f"| {c['text']} ({c['metric']}) | {_fmt(c['paper'])} | "
-                       f"{_fmt(c['ours'])} | {c['verdict']} |")
+                       f"{_fmt(c['ours'])} | {c['verdict']} | {c.get('reason', '-')} |")
     return "\n".join(out) + "\n"
 
 

@@ -1,8 +1,9 @@
 """One trial of one arm: [train source -> record tuples -> transfer ->] learn the target on-line.
 
 Everything derives from the trial seed: the source game and keepers use (seed, 1), the
-collection game (seed, 3), the target game and keepers (seed, 2, arm), so arms sharing a source
-spec train the same source in a trial, and a trial gives the same curve wherever it runs.
+collection game (seed, 3), the target game and keepers (seed, 2, arm), the champion evaluation
+of generation g (target seed, 5, g), so arms sharing a source spec train the same source in a
+trial, and a trial gives the same curve wherever it runs.
 """
 
 from __future__ import annotations
@@ -56,13 +57,49 @@ def _task(spec: LearnerSpec):
     return TaskConfig.from_name(spec.task, spec.region_size_m, spec.physics)
 
 
-def _train(spec: LearnerSpec, seed: int, representations=None):
+def _train(spec: LearnerSpec, seed: int, representations=None, after_episode=None):
     from keeper_agents.trainer import TrainConfig, train
     cfg = TrainConfig(representation=spec.representation, task=spec.task,
                       region_size_m=spec.region_size_m, physics=spec.physics,
                       hours=spec.hours, seed=seed,
                       params=dict(spec.params), shared=spec.shared, noise=spec.noise)
-    return train(cfg, None, progress=False, representations=representations)
+    return train(cfg, None, progress=False, representations=representations,
+                 after_episode=after_episode)
+
+
+class ChampionCurve:
+    """The paper's NEAT protocol: after each generation of on-line evolution, the generation's
+    champion (every keeper's, when they evolve independently) plays `episodes` greedy,
+    non-learning episodes on a game of its own; the point is (training hours when the
+    generation ended, their mean hold time). Those episodes are not training time."""
+
+    def __init__(self, task, episodes: int, seed: int, noise: bool):
+        self.task, self.episodes, self.seed, self.noise = task, int(episodes), seed, noise
+        self.generation: int | None = None
+        self.hours: list[float] = []
+        self.holds: list[float] = []
+        self.eval_cycles = 0
+
+    def __call__(self, hours: float, reps) -> None:
+        from transfer_tools.play import play
+        gen = reps[0].generation
+        if self.generation is None:
+            self.generation = gen  # generation in play when on-line training started
+        if gen == self.generation:
+            return
+        self.generation = gen
+        previous = [r.explore for r in reps]
+        for r in reps:
+            r.explore = False  # greedy: the champion, no fitness bookkeeping
+        try:
+            res = play(self.task, reps, seed=derive_seed(self.seed, 5, gen),
+                       episodes=self.episodes, noise=self.noise)
+        finally:
+            for r, e in zip(reps, previous):
+                r.explore = e
+        self.eval_cycles += res.total_cycles
+        self.hours.append(hours)
+        self.holds.append(float(res.hold_time_s.mean()))
 
 
 def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
@@ -119,8 +156,19 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
         reps = result.representations
         info.update({f"transfer_{k}": v for k, v in result.info.items()})
         info["transfer_wall_s"] = round(time.perf_counter() - t1, 3)
-    out = _train(tgt, tseed, reps)
-    phases.append(("target", out.sim_hours, out.hold_time_s, offset))
+    champions = None
+    if scenario.champion_episodes > 0 and tgt.representation == "neat":
+        champions = ChampionCurve(_task(tgt), scenario.champion_episodes, tseed, tgt.noise)
+    out = _train(tgt, tseed, reps, champions)
+    if champions is None:
+        phases.append(("target", out.sim_hours, out.hold_time_s, offset))
+    else:
+        phases.append(("target", np.array(champions.hours), np.array(champions.holds), offset))
+        info.update(curve="champion", champion_episodes=scenario.champion_episodes,
+                    generations=len(champions.hours), online_episodes=int(len(out.sim_hours)),
+                    online_mean_hold_s=round(float(np.mean(out.hold_time_s)), 4)
+                    if len(out.hold_time_s) else None,
+                    champion_eval_hours=round(champions.eval_cycles / CYCLES_PER_HOUR, 4))
     info["target_wall_s"] = round(out.wall_s, 3)
     info["wall_s"] = round(time.perf_counter() - t0, 3)
     names = [p for p, h, _, _ in phases for _ in range(len(h))]

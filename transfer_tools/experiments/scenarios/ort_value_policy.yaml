@@ -14,6 +14,7 @@ seed: 0
 block_hours: 2.0          # NEAT generations are about 0.7 h long: 2 h blocks smooth them
 threshold_s: 14.0         # the paper's threshold
 alpha: 0.05
+champion_episodes: 1000   # paper: each generation's champion evaluated for 1,000 episodes
 arms:
   - name: rbf_to_neat
     source: {representation: rbf, task: 3v2, hours: 20.0}          # paper
@@ -34,9 +35,11 @@ claims:
   - text: "reaching 14.0 s takes under 100 h in total with ORT, about 700 h without"
     metric: threshold_total_h
     paper: 100.0
+    paper_is_bound: true      # "less than 100 simulator hours"
 quick:
   trials: 2
   block_hours: 0.1
+  champion_episodes: 3
   arms:
     rbf_to_neat:
       source: {hours: 0.2}

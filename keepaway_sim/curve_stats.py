@@ -1,19 +1,35 @@
-"""Learning-curve statistics across trials: block resampling, 95% t-intervals, Welch's t-test,
-time to a hold-time threshold and the spans of simulated hours where two arms differ.
+"""Learning-curve statistics: the one copy used by every curve, table, report and benchmark.
 
-Conventions (used everywhere in the experiments):
-- A curve is (episode end time in simulated hours, hold time in s) per episode.
-- Block i covers (i*b, (i+1)*b] hours; its value is the mean hold time of the episodes that end
-  in it (NaN if none). A block's time on plots is its centre; for thresholds it is its end.
-- Statistics per block ignore NaN trials (n counts the trials with a value).
+Conventions (stated once, here; every caller follows them):
+- A curve is (episode end time in simulated hours, hold time in s), one pair per episode.
+- Block i (0-based) of width b covers (i*b, (i+1)*b]: an episode belongs to the block its end
+  time falls in, so one ending exactly on a boundary belongs to the block ending there. Episodes
+  ending at time <= 0 or after the last block are dropped (never lumped into the last block).
+  A block's time is its centre on plots and its end for thresholds and tables.
+- A block without episodes has the value NaN. Statistics over trials (rows) exclude NaN: n is
+  the number of trials with a value, so an empty block never counts in n.
+- Intervals are two-sided Student-t intervals of the mean (scipy), 95% by default; NaN if n < 2.
+- Two arms are compared per block with Welch's t-test (scipy). The blocks of one comparison on
+  one axis are one family: their p-values are adjusted with Holm's step-down method (controls
+  the family-wise error rate), and significance is read from the adjusted p; both are reported.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import stats as sps
+
+_EPS = 1e-9
+
+
+def n_blocks(total_hours: float, block_hours: float) -> int:
+    """Number of blocks of width block_hours that cover (0, total_hours] (at least 1)."""
+    if not block_hours > 0:
+        raise ValueError(f"block_hours must be > 0, got {block_hours}")
+    return max(int(math.ceil(float(total_hours) / block_hours - _EPS)), 1)
 
 
 def block_means(hours: np.ndarray, holds: np.ndarray, block_hours: float, n_blocks: int,
@@ -22,11 +38,13 @@ def block_means(hours: np.ndarray, holds: np.ndarray, block_hours: float, n_bloc
 
     Episodes past the last block are dropped; an offset (e.g. source training time, for the
     total-time axis) leaves the blocks before it empty."""
-    if block_hours <= 0 or n_blocks < 1:
+    if not block_hours > 0 or n_blocks < 1:
         raise ValueError(f"need block_hours > 0 and n_blocks >= 1, got {block_hours}, {n_blocks}")
     t = np.asarray(hours, dtype=np.float64) + offset_hours
     y = np.asarray(holds, dtype=np.float64)
-    idx = np.ceil(t / block_hours - 1e-9).astype(np.int64) - 1
+    if t.shape != y.shape:
+        raise ValueError(f"hours and holds differ in length: {t.shape} vs {y.shape}")
+    idx = np.ceil(t / block_hours - _EPS).astype(np.int64) - 1
     keep = (idx >= 0) & (idx < n_blocks)
     sums = np.bincount(idx[keep], y[keep], minlength=n_blocks)
     counts = np.bincount(idx[keep], minlength=n_blocks)
@@ -45,7 +63,7 @@ def resample(curves: list[tuple[np.ndarray, np.ndarray]], block_hours: float, n_
 
 @dataclass(frozen=True)
 class BlockStats:
-    """Per-block mean, 95% t-interval half-width and number of trials with a value."""
+    """Per-block mean, t-interval half-width and number of trials with a value."""
 
     mean: np.ndarray
     half_width: np.ndarray
@@ -73,6 +91,12 @@ def mean_ci(blocks: np.ndarray, level: float = 0.95) -> BlockStats:
     return BlockStats(mean, half, n)
 
 
+def sample_mean_ci(values, level: float = 0.95) -> tuple[float, float, int]:
+    """(mean, t-interval half-width, n) of one sample, NaN values excluded (half NaN if n < 2)."""
+    s = mean_ci(np.asarray(values, dtype=np.float64).reshape(-1, 1), level)
+    return float(s.mean[0]), float(s.half_width[0]), int(s.n[0])
+
+
 def welch(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Welch's t statistic and two-sided p per block of two trials x blocks matrices.
 
@@ -90,6 +114,44 @@ def welch(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         r = sps.ttest_ind(x, y, equal_var=False)
         t[j], p[j] = float(r.statistic), float(r.pvalue)
     return t, p
+
+
+def welch_diff_ci(a, b, level: float = 0.90) -> tuple[float, float, float]:
+    """(mean(a) - mean(b), low, high) with the Welch-Satterthwaite t interval at `level`.
+
+    A two-sided 90% interval gives the one-sided 95% bounds of a non-inferiority reading.
+    The bounds are NaN if either sample has fewer than 2 values."""
+    x = np.asarray(a, dtype=np.float64)
+    y = np.asarray(b, dtype=np.float64)
+    x, y = x[~np.isnan(x)], y[~np.isnan(y)]
+    if len(x) == 0 or len(y) == 0:
+        return math.nan, math.nan, math.nan
+    d = float(x.mean() - y.mean())
+    if len(x) < 2 or len(y) < 2:
+        return d, math.nan, math.nan
+    vx, vy = x.var(ddof=1) / len(x), y.var(ddof=1) / len(y)
+    se2 = vx + vy
+    if se2 == 0:
+        return d, d, d
+    df = se2 ** 2 / (vx ** 2 / (len(x) - 1) + vy ** 2 / (len(y) - 1))
+    half = float(sps.t.ppf(0.5 + level / 2.0, df) * math.sqrt(se2))
+    return d, d - half, d + half
+
+
+def holm(p: np.ndarray) -> np.ndarray:
+    """Holm's step-down adjusted p-values of one family (NaN entries are not tested, stay NaN).
+
+    The k-th smallest of m p-values becomes max over j <= k of min(1, (m - j + 1) p_(j))."""
+    p = np.asarray(p, dtype=np.float64)
+    out = np.full(p.shape, np.nan)
+    ok = np.flatnonzero(~np.isnan(p))
+    m = ok.size
+    if m == 0:
+        return out
+    order = ok[np.argsort(p[ok], kind="stable")]
+    adjusted = np.minimum(1.0, (m - np.arange(m)) * p[order])
+    out[order] = np.maximum.accumulate(adjusted)
+    return out
 
 
 def time_to_threshold(mean: np.ndarray, threshold: float, block_hours: float,
@@ -119,10 +181,27 @@ class Span:
     better: str  # "transfer" or "baseline"
 
 
+@dataclass(frozen=True)
+class BlockTests:
+    """Per-block Welch tests of one comparison: t, raw p and Holm-adjusted p."""
+
+    t: np.ndarray
+    p: np.ndarray
+    p_holm: np.ndarray
+
+
+def block_tests(transfer: np.ndarray, baseline: np.ndarray) -> BlockTests:
+    """Welch's test per block and the Holm adjustment over the blocks tested."""
+    t, p = welch(transfer, baseline)
+    return BlockTests(t, p, holm(p))
+
+
 def significant_spans(transfer: np.ndarray, baseline: np.ndarray, block_hours: float,
-                      alpha: float = 0.05) -> list[Span]:
-    """Runs of consecutive blocks where Welch's p < alpha, with the arm whose mean is higher."""
-    _, p = welch(transfer, baseline)
+                      alpha: float = 0.05, corrected: bool = True) -> list[Span]:
+    """Runs of consecutive blocks where Welch's p < alpha (Holm-adjusted unless corrected is
+    False), each with the arm whose mean is higher."""
+    tests = block_tests(transfer, baseline)
+    p = tests.p_holm if corrected else tests.p
     diff = mean_ci(transfer).mean - mean_ci(baseline).mean
     spans: list[Span] = []
     for j, pj in enumerate(p):
@@ -137,9 +216,10 @@ def significant_spans(transfer: np.ndarray, baseline: np.ndarray, block_hours: f
     return spans
 
 
-def better_until(spans: list[Span], block_hours: float) -> float | None:
-    """End of the transfer-better span that starts in the first block (the paper's "better
-    than no-transfer until H hours"); None if transfer is not significantly better at first."""
-    if spans and spans[0].better == "transfer" and spans[0].start_h < block_hours - 1e-9:
+def better_until(spans: list[Span], first_start_h: float = 0.0) -> float | None:
+    """End of the transfer-better span that starts at first_start_h (the start of the first
+    block with data): the paper's "better than no-transfer until H hours"; None if transfer is
+    not significantly better there."""
+    if spans and spans[0].better == "transfer" and spans[0].start_h <= first_start_h + _EPS:
         return spans[0].end_h
     return None
