@@ -58,6 +58,9 @@ class TrainConfig:
     """stop at the first episode end after this much wall time (0: no limit)"""
     evaluate: bool = False
     """play without learning or exploring (greedy values / NEAT champion)"""
+    population_parallel: bool = False
+    """neat only: a whole generation at a time, genome j on game (seed, generation, j), all
+    genomes at once in the batched kernel (keeper_agents.neat_generations)"""
 
 
 @dataclass
@@ -232,6 +235,9 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
     def on_episode(hours, episode, hold):
         if after_episode is not None:
             after_episode(hours, reps)
+        on_episode_rows(hours, episode, hold)
+
+    def on_episode_rows(hours, episode, hold):
         if writer is not None:
             writer.row(hours, episode, hold)
         bar.update(hours, hold)
@@ -241,8 +247,17 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
 
     t0 = time.perf_counter()
     try:
-        ends, holds, total = run_game(task, cfg.seed, cfg.noise, cfg.hours, choose, episode_end,
-                                      on_episode, cfg.max_wall_s)
+        if cfg.population_parallel:
+            from keeper_agents.neat_generations import train_generations
+            from keeper_agents.representations.neat_policy import NeatPolicy
+            if cfg.evaluate or not all(isinstance(r, NeatPolicy) for r in reps):
+                raise ValueError("population_parallel trains neat representations only")
+            res = train_generations(task, reps, cfg.hours, cfg.seed, noise=cfg.noise,
+                                    after_generation=after_episode, on_episode=on_episode_rows)
+            ends, holds, total = res.sim_hours, res.hold_time_s, res.total_cycles
+        else:
+            ends, holds, total = run_game(task, cfg.seed, cfg.noise, cfg.hours, choose,
+                                          episode_end, on_episode, cfg.max_wall_s)
     finally:
         bar.close()
         if writer is not None:

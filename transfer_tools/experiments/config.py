@@ -53,6 +53,9 @@ class LearnerSpec:
     """one representation shared by all keepers (the usual set-up for NEAT)"""
     noise: bool = True
     """simulator noise"""
+    population_parallel: bool = False
+    """neat only: evaluate a whole generation at once in the batched kernel, genome j on game
+    (seed, generation, j) (keeper_agents.neat_generations)"""
 
 
 @dataclass(frozen=True)
@@ -191,6 +194,9 @@ def _check_learner(spec: LearnerSpec, where: str, source: bool = False) -> None:
                          f"{spec.representation!r}; valid: {sorted(REGISTRY)}{extra}")
     if not spec.hours > 0:
         raise ValueError(f"{where}.hours: must be > 0, got {spec.hours}")
+    if spec.population_parallel and spec.representation != "neat":
+        raise ValueError(f"{where}.population_parallel: only for neat, not "
+                         f"{spec.representation!r}")
     try:
         TaskConfig.from_name(spec.task, spec.region_size_m)
     except ValueError as e:

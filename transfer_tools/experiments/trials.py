@@ -62,7 +62,8 @@ def _train(spec: LearnerSpec, seed: int, representations=None, after_episode=Non
     cfg = TrainConfig(representation=spec.representation, task=spec.task,
                       region_size_m=spec.region_size_m, physics=spec.physics,
                       hours=spec.hours, seed=seed,
-                      params=dict(spec.params), shared=spec.shared, noise=spec.noise)
+                      params=dict(spec.params), shared=spec.shared, noise=spec.noise,
+                      population_parallel=spec.population_parallel)
     return train(cfg, None, progress=False, representations=representations,
                  after_episode=after_episode)
 

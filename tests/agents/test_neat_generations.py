@@ -1,0 +1,81 @@
+"""Population-parallel NEAT: the batched kernel evaluates a generation exactly as playing the
+genomes one after another on KeepawayGame does (same seeds), shared and independent."""
+
+import numpy as np
+import pytest
+
+from keeper_agents.neat_generations import assign_and_advance, play_generation, train_generations
+from keeper_agents.representations import make_representation
+from keeper_agents.representations.neat_policy import genome_to_json
+from keeper_agents.trainer import TrainConfig, keeper_seeds, train
+from keepaway_sim import TaskConfig
+
+SMALL = {"pop_size": 5, "episodes_per_genome": 2}
+
+
+def populations(task, shared, seed=3):
+    n = 1 if shared else task.n_keepers
+    return [make_representation("neat", task, SMALL, seed=seed + k) for k in range(n)]
+
+
+def snapshot(reps):
+    return [[genome_to_json(g) for _, g in sorted(r.population.population.items())]
+            for r in reps]
+
+
+@pytest.mark.parametrize("shared", [True, False])
+def test_batched_generation_equals_serial_per_genome_play(shared):
+    task = TaskConfig()
+    runs = []
+    for batched in (True, False):
+        reps = populations(task, shared)
+        plays = []
+        for _ in range(3):
+            play = play_generation(task, reps, seed=11, batched=batched)
+            plays.append(play.cycles)
+            assign_and_advance(reps, play)
+        runs.append((plays, snapshot(reps), [genome_to_json(r.champion()) for r in reps]))
+    assert runs[0] == runs[1]
+    plays = runs[0][0]
+    assert all(len(eps) == 2 for gen in plays for eps in gen)  # 5 genomes x 2 episodes each
+    assert len({c for gen in plays for eps in gen for c in eps}) > 5  # real, varied episodes
+
+
+def test_fitness_is_the_mean_hold_time_and_generations_advance():
+    task = TaskConfig()
+    reps = populations(task, True)
+    before = dict(reps[0].population.population)
+    play = play_generation(task, reps, seed=2)
+    assign_and_advance(reps, play)
+    for key, eps in zip(sorted(before), play.cycles):
+        assert before[key].fitness == pytest.approx(0.1 * np.mean(eps))
+    assert reps[0].generation == 1
+    assert reps[0].champion().fitness == pytest.approx(max(0.1 * np.mean(e) for e in play.cycles))
+
+
+def test_training_counts_whole_generations_within_the_budget():
+    task = TaskConfig()
+    reps = populations(task, True)
+    seen = []
+    out = train_generations(task, reps, hours=0.05, seed=4,
+                            after_generation=lambda h, r: seen.append((h, r[0].generation)))
+    budget = 0.05 * 36_000
+    assert out.total_cycles <= budget and out.generations == len(seen) >= 2
+    assert np.all(np.diff(out.sim_hours) > 0) and out.sim_hours[-1] <= 0.05
+    assert [g for _, g in seen] == list(range(1, out.generations + 1))
+    assert out.stepped_cycles >= out.total_cycles
+    # the trainer's population_parallel mode is this loop, with the trainer's seeds
+    cfg = TrainConfig(representation="neat", hours=0.05, seed=4, params=SMALL, shared=True,
+                      population_parallel=True)
+    res = train(cfg)
+    again = [make_representation("neat", task, SMALL, seed=keeper_seeds(4, 1)[0])]
+    ref = train_generations(task, again, hours=0.05, seed=4)
+    np.testing.assert_array_equal(res.hold_time_s, ref.hold_time_s)
+
+
+def test_training_refuses_a_half_evaluated_generation():
+    task = TaskConfig()
+    reps = populations(task, True)
+    reps[0].end_episode(30)
+    with pytest.raises(ValueError, match="generation boundary"):
+        train_generations(task, reps, hours=0.01, seed=0)
