@@ -1,5 +1,6 @@
 """Session-wide test isolation: each test run owns a ROS domain, discovery stays on this machine.
-KEEPAWAY_TEST_LOAD=N: N CPU-bound processes compete with the tests for the whole session."""
+KEEPAWAY_TEST_LOAD=N: N CPU-bound processes compete with the tests for the whole session (started
+once per run: by the pytest-xdist controller, not again in every worker)."""
 import load
 import ros_domain
 
@@ -9,7 +10,8 @@ _load = None
 
 def pytest_sessionstart(session):
     global _load
-    _load = load.from_env()
+    if not hasattr(session.config, "workerinput"):  # an xdist worker has workerinput
+        _load = load.from_env()
 
 
 def pytest_sessionfinish(session, exitstatus):
