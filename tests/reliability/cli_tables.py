@@ -175,6 +175,7 @@ BAD_VALUES: list[Case] = [
         (["{scenario}", "--trials", "0"], "--trials"), *[(["{scenario}", *a], n) for a, n in
                                                         _numeric("--seed")],
         *[(["{scenario}", *a], n) for a, n in _numeric("--workers", ("0",))],
+        *[(["{scenario}", *a], n) for a, n in _numeric("--champion-episodes", ("1.5",))],
         (["{scenario}", "--limit", "0"], "--limit"),
     ]),
     Case("experiment", ("{scenario}", "--out", "{file}", "-q", "--workers", "1"), "--out"),
