@@ -59,10 +59,22 @@ def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = Tru
     gen = int(reps[0].generation)
     episodes = int(reps[0].params.episodes_per_genome)
     nets, scales = _networks(reps, n)
-    if not batched:
-        return _play_serial(task, nets, scales, (int(seed), gen), episodes, noise, gen)
+    play = _play_batched if batched else _play_serial
+    cycles, stepped = play(task, nets, scales, (int(seed), gen), episodes, noise)
+    return GenerationPlay(gen, cycles, stepped)
+
+
+def play_networks(task, nets: list, scales: list, seed, episodes: int, noise: bool = True
+                  ) -> tuple[list[list[int]], int]:
+    """Game b (seed (*seed, b)) plays `episodes` episodes with keeper k acting by nets[b][k]:
+    (episode lengths per game, cycles stepped). E.g. one champion on many games at once."""
+    return _play_batched(task, nets, scales, tuple(seed), episodes, noise)
+
+
+def _play_batched(task, nets, scales, seed: tuple, episodes: int, noise: bool):
     from keepaway_sim import BatchedGames
-    games = BatchedGames(task, len(nets), seed=(int(seed), gen), noise=noise, parallel=False)
+    n = task.n_keepers
+    games = BatchedGames(task, len(nets), seed=seed, noise=noise, parallel=False)
     left = np.full(len(nets), episodes, dtype=np.int64)
     cycles: list[list[int]] = [[] for _ in nets]
     acts = np.full((len(nets), n), -1, dtype=np.int64)
@@ -79,11 +91,10 @@ def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = Tru
         for b in np.flatnonzero(res.done & (left > 0)):
             cycles[b].append(int(res.episode_cycles[b]))
             left[b] -= 1
-    return GenerationPlay(gen, cycles, stepped)
+    return cycles, stepped
 
 
-def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool,
-                 gen: int) -> GenerationPlay:
+def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool):
     from keepaway_sim import KeepawayGame
     cycles: list[list[int]] = []
     stepped = 0
@@ -99,7 +110,26 @@ def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool,
                 mine.append(int(res.cycle))
                 game.reset()
         cycles.append(mine)
-    return GenerationPlay(gen, cycles, stepped)
+    return cycles, stepped
+
+
+def champion_episodes(task, reps: list[NeatPolicy], n_episodes: int, seed, n_games: int = 100,
+                      noise: bool = True) -> tuple[np.ndarray, int]:
+    """Hold times (s) of n_episodes greedy episodes of the champion(s) (every keeper's own
+    population's, or the shared one's), min(n_games, n_episodes) games at once: the first
+    ceil(N / B) episodes of each game, game by game, cut to N. Also the cycles stepped."""
+    n = task.n_keepers
+    champs = [r.champion() for r in reps]
+    if any(c is None for c in champs):
+        raise ValueError("no champion yet: a generation must complete first")
+    owner = [0 if len(reps) == 1 else k for k in range(n)]
+    nets = [reps[owner[k]].network(champs[owner[k]]) for k in range(n)]
+    scales = [reps[owner[k]].input_scale for k in range(n)]
+    b = max(1, min(int(n_games), int(n_episodes)))
+    per_game = -(-int(n_episodes) // b)
+    cycles, stepped = _play_batched(task, [nets] * b, scales, tuple(seed), per_game, noise)
+    flat = [c for eps in cycles for c in eps][:int(n_episodes)]
+    return 0.1 * np.array(flat, dtype=np.float64), stepped
 
 
 def assign_and_advance(reps: list[NeatPolicy], play: GenerationPlay) -> None:

@@ -79,3 +79,16 @@ def test_training_refuses_a_half_evaluated_generation():
     reps[0].end_episode(30)
     with pytest.raises(ValueError, match="generation boundary"):
         train_generations(task, reps, hours=0.01, seed=0)
+
+
+def test_champion_episodes_take_the_first_episodes_of_each_game():
+    from keeper_agents.neat_generations import champion_episodes, play_networks
+    task = TaskConfig()
+    reps = populations(task, True)
+    with pytest.raises(ValueError, match="no champion"):
+        champion_episodes(task, reps, 4, (1, 2))
+    assign_and_advance(reps, play_generation(task, reps, seed=2))
+    holds, _ = champion_episodes(task, reps, 5, (1, 2), n_games=2)  # 2 games x 3, cut to 5
+    net = reps[0].network(reps[0].champion())
+    cycles, _ = play_networks(task, [[net] * 3] * 2, [reps[0].input_scale] * 3, (1, 2), 3)
+    np.testing.assert_allclose(holds, 0.1 * np.array(cycles[0] + cycles[1][:2]))

@@ -34,22 +34,28 @@ def test_champion_curve_points_and_training_untouched():
 
 def test_champion_point_is_the_generations_champion_played_greedily():
     """Replay the last point by hand: the champion after the last generation, 2 greedy episodes
-    on the evaluation seed (target seed, 5, generation)."""
+    on the evaluation seed (target seed, 5, generation), here one after another on
+    KeepawayGame (as the neat policy acts), against the trial's batched evaluation."""
+    from keepaway_sim import KeepawayGame
     from keeper_agents.trainer import TrainConfig, train
-    from transfer_tools.play import play
     sc = from_dict(SCENARIO, "champions")
     champ = run_trial(sc, "neat", 0)
     tseed = derive_seed(trial_seed(sc.seed, 0), 2, arm_key("neat"))
     spec = sc.arms[0].target
     cfg = TrainConfig(representation="neat", hours=spec.hours, seed=tseed,
                       params=dict(spec.params), shared=True)
-    out = train(cfg)
-    rep = out.representations[0]
+    rep = train(cfg).representations[0]
     assert rep.generation == champ.info["generations"]
-    rep.explore = False
-    res = play(out.representations[0].task, [rep], seed=derive_seed(tseed, 5, rep.generation),
-               episodes=2)
-    assert champ.hold_time_s[-1] == pytest.approx(res.hold_time_s.mean())
+    rep.explore = False  # acts with the champion
+    holds = []
+    for b in range(2):  # 2 episodes on 2 games: one episode each
+        game = KeepawayGame(rep.task, seed=(tseed, 5, rep.generation, b))
+        while True:
+            res = game.step({k: rep.act(game.state(k)) for k in game.deciding_keepers()} or None)
+            if res.done:
+                holds.append(0.1 * res.cycle)
+                break
+    assert champ.hold_time_s[-1] == pytest.approx(np.mean(holds), rel=1e-12)
 
 
 def test_champion_episodes_is_checked():

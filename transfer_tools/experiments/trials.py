@@ -71,8 +71,10 @@ def _train(spec: LearnerSpec, seed: int, representations=None, after_episode=Non
 class ChampionCurve:
     """The paper's NEAT protocol: after each generation of on-line evolution, the generation's
     champion (every keeper's, when they evolve independently) plays `episodes` greedy,
-    non-learning episodes on a game of its own; the point is (training hours when the
-    generation ended, their mean hold time). Those episodes are not training time."""
+    non-learning episodes on games of its own, 100 at once in the batched kernel
+    (keeper_agents.neat_generations.champion_episodes, seed (target seed, 5, generation));
+    the point is (training hours when the generation ended, their mean hold time). Those
+    episodes are not training time."""
 
     def __init__(self, task, episodes: int, seed: int, noise: bool):
         self.task, self.episodes, self.seed, self.noise = task, int(episodes), seed, noise
@@ -82,25 +84,18 @@ class ChampionCurve:
         self.eval_cycles = 0
 
     def __call__(self, hours: float, reps) -> None:
-        from transfer_tools.play import play
+        from keeper_agents.neat_generations import champion_episodes
         gen = reps[0].generation
         if self.generation is None:
             self.generation = gen  # generation in play when on-line training started
         if gen == self.generation:
             return
         self.generation = gen
-        previous = [r.explore for r in reps]
-        for r in reps:
-            r.explore = False  # greedy: the champion, no fitness bookkeeping
-        try:
-            res = play(self.task, reps, seed=derive_seed(self.seed, 5, gen),
-                       episodes=self.episodes, noise=self.noise)
-        finally:
-            for r, e in zip(reps, previous):
-                r.explore = e
-        self.eval_cycles += res.total_cycles
+        holds, stepped = champion_episodes(self.task, reps, self.episodes,
+                                           (self.seed, 5, gen), noise=self.noise)
+        self.eval_cycles += stepped
         self.hours.append(hours)
-        self.holds.append(float(res.hold_time_s.mean()))
+        self.holds.append(float(holds.mean()))
 
 
 def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
