@@ -1,12 +1,13 @@
 """Population-parallel NEAT: every genome of a generation plays at once in the batched kernel.
 
 Generation g is evaluated on games of its own: genome j plays its `episodes_per_genome`
-episodes on game (seed, g, j); keeper k of that game acts with genome j of keeper k's
-population (independent learners) or of the one shared population. Fitness = the mean hold time
-(s) of its episodes, as in on-line NEAT. `batched=True` steps all games together
-(keepaway_sim.BatchedGames with outside actions); `batched=False` plays them one after another
-on KeepawayGame: the same numbers bit for bit, the slow reference. Games that have played their
-episodes idle on until the generation's last one ends; those cycles are not training time.
+episodes on game (seed, g, j // CHUNK, j % CHUNK); keeper k of that game acts with genome j of
+keeper k's population (independent learners) or of the one shared population. Fitness = the
+mean hold time (s) of its episodes, as in on-line NEAT. `batched=True` steps each chunk's games
+together (keepaway_sim.BatchedGames with outside actions), chunks spread over `workers`
+processes; `batched=False` plays the games one after another on KeepawayGame: the same numbers
+bit for bit, the slow reference. A chunk's games that have played their episodes idle on until
+its last one ends; those cycles are not training time.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import numpy as np
 from keeper_agents.representations.neat_policy import CYCLE_S, NeatPolicy
 
 CYCLES_PER_HOUR = 36_000
+CHUNK = 25
+"""genomes whose games are stepped together (part of the game seeds: fixed, not a tuning knob)"""
 
 
 @dataclass(frozen=True)
@@ -51,17 +54,30 @@ def _act(net, state: np.ndarray, scale: np.ndarray) -> int:
 
 
 def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = True,
-                    noise: bool = True) -> GenerationPlay:
-    """Play every genome's episodes of the current generation (no fitness assigned yet)."""
+                    noise: bool = True, pool=None) -> GenerationPlay:
+    """Play every genome's episodes of the current generation (no fitness assigned yet);
+    `pool` (a concurrent.futures executor) plays the chunks in other processes."""
     n = task.n_keepers
     if len(reps) not in (1, n):
         raise ValueError(f"need 1 or {n} NEAT populations, got {len(reps)}")
     gen = int(reps[0].generation)
     episodes = int(reps[0].params.episodes_per_genome)
     nets, scales = _networks(reps, n)
-    play = _play_batched if batched else _play_serial
-    cycles, stepped = play(task, nets, scales, (int(seed), gen), episodes, noise)
+    jobs = [(task, nets[c:c + CHUNK], scales, (int(seed), gen, c // CHUNK), episodes, noise,
+             batched) for c in range(0, len(nets), CHUNK)]
+    done = pool.map(_play_chunk, jobs) if pool is not None else map(_play_chunk, jobs)
+    cycles: list[list[int]] = []
+    stepped = 0
+    for chunk_cycles, chunk_stepped in done:
+        cycles += chunk_cycles
+        stepped += chunk_stepped
     return GenerationPlay(gen, cycles, stepped)
+
+
+def _play_chunk(job) -> tuple[list[list[int]], int]:
+    task, nets, scales, seed, episodes, noise, batched = job
+    return (_play_batched if batched else _play_serial)(task, nets, scales, seed, episodes,
+                                                        noise)
 
 
 def play_networks(task, nets: list, scales: list, seed, episodes: int, noise: bool = True
@@ -164,14 +180,24 @@ class GenerationTraining:
 def train_generations(task, reps: list[NeatPolicy], hours: float, seed: int,
                       batched: bool = True, noise: bool = True,
                       after_generation: Callable[[float, list], None] | None = None,
-                      on_episode: Callable[[float, int, float], None] | None = None
-                      ) -> GenerationTraining:
+                      on_episode: Callable[[float, int, float], None] | None = None,
+                      workers: int = 1) -> GenerationTraining:
     """Evolve for `hours` simulated hours of genome episodes, a whole generation at a time.
 
     Episodes count in genome order (genome 0's, then genome 1's, ...), as if the genomes took
     turns; a generation whose episodes would end past `hours` is played but neither recorded
     nor used (the population does not advance), as a turn-taking run would stop mid-generation.
-    after_generation(end hours, reps) runs after each generation (e.g. a champion evaluation)."""
+    after_generation(end hours, reps) runs after each generation (e.g. a champion evaluation).
+    workers > 1 plays the chunks in that many processes (same numbers)."""
+    if workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=int(workers)) as pool:
+            return _train(task, reps, hours, seed, batched, noise, after_generation, on_episode,
+                          pool)
+    return _train(task, reps, hours, seed, batched, noise, after_generation, on_episode, None)
+
+
+def _train(task, reps, hours, seed, batched, noise, after_generation, on_episode, pool):
     budget = int(round(hours * CYCLES_PER_HOUR))
     ends: list[float] = []
     holds: list[float] = []
@@ -182,7 +208,7 @@ def train_generations(task, reps: list[NeatPolicy], hours: float, seed: int,
             raise ValueError("a generation is half evaluated on-line; population-parallel "
                              "training starts at a generation boundary")
     while counted < budget:
-        play = play_generation(task, reps, seed, batched, noise)
+        play = play_generation(task, reps, seed, batched, noise, pool)
         stepped += play.simulated_cycles
         lengths = [c for eps in play.cycles for c in eps]
         if counted + sum(lengths) > budget:

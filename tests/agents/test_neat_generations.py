@@ -92,3 +92,15 @@ def test_champion_episodes_take_the_first_episodes_of_each_game():
     net = reps[0].network(reps[0].champion())
     cycles, _ = play_networks(task, [[net] * 3] * 2, [reps[0].input_scale] * 3, (1, 2), 3)
     np.testing.assert_allclose(holds, 0.1 * np.array(cycles[0] + cycles[1][:2]))
+
+
+def test_worker_processes_give_the_same_generations():
+    """Chunks of 25 genomes (part of the game seeds) played in 2 processes or in this one."""
+    task = TaskConfig()
+    params = {"pop_size": 30, "episodes_per_genome": 1}
+    runs = []
+    for workers in (1, 2):
+        reps = [make_representation("neat", task, params, seed=7)]
+        out = train_generations(task, reps, hours=0.06, seed=5, workers=workers)
+        runs.append((out.hold_time_s.tolist(), out.generations, snapshot(reps)))
+    assert runs[0] == runs[1] and runs[0][1] >= 1
