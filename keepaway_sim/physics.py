@@ -27,7 +27,10 @@ DEG = math.pi / 180.0
 @njit(cache=True)
 def norm_angle(a):
     """Wrap an angle in radians to [-pi, pi)."""
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
+    x = a + math.pi
+    if 0.0 <= x < 2.0 * math.pi:  # x % 2 pi is x itself (bit for bit): skip the float modulo
+        return x - math.pi
+    return x % (2.0 * math.pi) - math.pi
 
 
 @njit(cache=True)

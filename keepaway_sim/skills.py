@@ -768,6 +768,27 @@ def ut_intercept_close(i, side, opp_first, opp_count, pos, vel, body, ball, pr):
     return d_ct, d_arg
 
 
+TRAVEL_SLACK = 1e-6           # metres added to ut_max_travel against rounding
+
+
+@njit(cache=True)
+def ut_max_travel(r, speed, pr):
+    """Upper bound on the distance a player at ``speed`` covers in its next r predicted moves
+    (ut_dash_state / ut_turn_state): a move adds at most a = max |power| x dash_power_rate x
+    effort to the speed, caps it at player_speed_max, moves, decays. So the k-th move's length
+    u_k <= min(speed max, decay u_(k-1) + a), and with w = a / (1 - decay) the sum is at most
+    r w + (speed - decay w)(1 - decay^r) / (1 - decay). Lets a prediction stop at once when
+    its target is out of reach (the same answer, sooner)."""
+    bound = r * pr[L.PLAYER_SPEED_MAX]
+    d = pr[L.PLAYER_DECAY]
+    if 0.0 < d < 1.0:
+        a = max(abs(pr[L.MIN_POWER]), abs(pr[L.MAX_POWER])) * abs(pr[L.DASH_POWER_RATE]
+                                                                   * pr[L.EFFORT])
+        w = a / (1.0 - d)
+        bound = min(bound, r * w + (speed - d * w) * (1.0 - d ** r) / (1.0 - d))
+    return bound
+
+
 @njit(cache=True)
 def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr):
     """intercept(false): interceptClose, then predictCommandToInterceptBall: move to the first
@@ -803,6 +824,9 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
         vy = vel[i, 1]
         b = body[i]
         for s in range(t):
+            if math.sqrt((px - bx) ** 2 + (py - by) ** 2) > kick + ut_max_travel(
+                    t - s, math.sqrt(vx * vx + vy * vy), pr) + TRAVEL_SLACK:
+                break  # cannot come within kickable in the moves left: t is not reachable
             ct, arg = ut_move_command(bx, by, t - s, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
             px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
         if math.sqrt((px - bx) ** 2 + (py - by) ** 2) < kick:
