@@ -16,6 +16,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -25,15 +26,16 @@ STATS = re.compile(r"(keeper_\d): (\d+) states, (\d+) decisions, decide (\d+) us
                    r"decision\+experience (\d+) us")
 
 
-def start(module: str, *args: str, log: Path, pipe: bool = False,
+def start(module: str, *args: str, log: Path, cwd: Path, pipe: bool = False,
           code: str | None = None) -> subprocess.Popen:
-    """`python -m module` of this tree, or of the source tree `code`. `-m` puts the working
-    directory first on sys.path (before PYTHONPATH): a tree's processes run in that tree."""
+    """`python -m module` of this tree, or of the source tree `code` (PYTHONPATH), in the
+    run's own folder cwd (what a node writes relative to it, e.g. periodic checkpoints, stays
+    there; `-m` puts cwd first on sys.path, so cwd must not hold another tree's packages)."""
     env = None if code is None else {**os.environ, "PYTHONPATH": code}
     with open(log, "wb") as f:
         return subprocess.Popen([sys.executable, "-m", module, *args], stderr=f,
                                 stdout=subprocess.PIPE if pipe else f, text=pipe or None,
-                                env=env, cwd=code)
+                                env=env, cwd=cwd)
 
 
 def stop(proc: subprocess.Popen) -> None:
@@ -51,22 +53,54 @@ def run(tmp: Path, sim_args: list[str], keeper_args: list[str], record: bool,
     """One simulator run against three keeper processes (and the recorder); its figures.
     code: a source tree to run instead of this one (PYTHONPATH), e.g. the code before a change."""
     procs = []
-    bag = tmp / f"b{time.monotonic_ns()}.mcap"
+    run_dir = tmp / f"run{time.monotonic_ns()}"  # a bag folder per run (metadata.yaml beside it)
+    run_dir.mkdir()
+    bag = run_dir / "run.mcap"
     try:
         if record:
             procs.append(start("transfer_tools.ros.recorder_node", "-o", str(bag),
-                               log=tmp / "recorder.log", code=code))
+                               log=tmp / "recorder.log", cwd=run_dir, code=code))
         for k in range(3):
             procs.append(start("keeper_agents.ros.keeper_node", "--agent", f"keeper_{k}",
                                "--no-save-on-exit", "--min-subscribers", "2" if record else "1",
-                               *keeper_args, log=tmp / f"keeper_{k}.log", code=code))
+                               *keeper_args, log=tmp / f"keeper_{k}.log", cwd=run_dir,
+                               code=code))
         sim = start("keepaway_sim.ros.simulator_node", "--json", "--min-subscribers",
-                    "2" if record else "1", *sim_args, log=tmp / "sim.log", pipe=True, code=code)
-        out, _ = sim.communicate(timeout=3600)
-        end = json.loads(out.strip().splitlines()[-1])
+                    "2" if record else "1", *sim_args, log=tmp / "sim.log", cwd=run_dir, pipe=True,
+                    code=code)
+        lines: list[str] = []
+        marks: list[tuple[int, float]] = []  # (total cycles, CPU s of every process) at events
+        pids = [p.pid for p in procs] + [sim.pid]
+
+        def read() -> None:
+            for line in sim.stdout:
+                lines.append(line)
+                event = json.loads(line)
+                if event.get("event") in ("episode", "end") and (
+                        not marks or event["event"] == "end"):
+                    marks.append((event["total_cycles"], _cpu_s(pids)))
+
+        reader = threading.Thread(target=read, daemon=True)
+        reader.start()
+        while sim.poll() is None:  # a node that died would leave the simulator waiting for it
+            dead = [p for p in procs if p.poll() is not None]
+            if dead:
+                sim.kill()
+                log = Path(tmp) / ("recorder.log" if "recorder" in dead[0].args[2]
+                                   else f"{dead[0].args[4]}.log")
+                last = (log.read_text().strip().splitlines() or [""])[-1]
+                raise RuntimeError(f"{dead[0].args[2]} exited with {dead[0].returncode} "
+                                   f"during the run: {last}")
+            time.sleep(0.5)
+        reader.join()
+        end = json.loads(lines[-1])
     finally:
         for p in procs:
             stop(p)
+    # every process of the run from its first episode to its end (start-up and JIT compiles
+    # excluded): robust to other load, unlike cycles/s
+    (c0, s0), (c1, s1) = marks[0], marks[-1]
+    end["cpu_ms_per_cycle"] = 1e3 * (s1 - s0) / max(c1 - c0, 1)
     keepers = {}
     for k in range(3):
         m = STATS.search((tmp / f"keeper_{k}.log").read_text())
@@ -75,6 +109,18 @@ def run(tmp: Path, sim_args: list[str], keeper_args: list[str], record: bool,
                                            map(int, m.groups()[1:])))
     end["keepers"] = keepers
     return end
+
+
+def _cpu_s(pids: list[int]) -> float:
+    """User + system CPU seconds of the processes pids so far (from /proc)."""
+    total = 0
+    for pid in pids:
+        try:
+            fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        total += int(fields[11]) + int(fields[12])
+    return total / os.sysconf("SC_CLK_TCK")
 
 
 def in_process(hours: float) -> float:
@@ -156,21 +202,30 @@ def compare(args) -> int:
     lock = ["--mode", "lockstep", "--hours", str(args.hours), "--seed", "0"]
     keeper = ["--representation", "cmac", "--seed", "0"]
     rates: dict[str, list[float]] = {"baseline": [], "this tree": []}
+    cpus: dict[str, list[float]] = {"baseline": [], "this tree": []}
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(args.repeats):
             for name, code in (("baseline", args.baseline), ("this tree", here)):
                 r = run(Path(tmp), lock, keeper, record=True, code=code)
                 rates[name].append(r["cycles_per_s"])
-                print(f"{name}: {r['cycles_per_s']:.0f} cycles/s, defaulted {r['defaulted']}",
-                      flush=True)
-    print("\n| lockstep 3v2, 3 cmac keepers + recorder | cycles/s (median) | runs |")
-    print("|---|---|---|")
+                cpus[name].append(r["cpu_ms_per_cycle"])
+                print(f"{name}: {r['cycles_per_s']:.0f} cycles/s, {r['cpu_ms_per_cycle']:.2f} "
+                      f"CPU ms per cycle, defaulted {r['defaulted']}, load average "
+                      f"{os.getloadavg()[0]:.1f}", flush=True)
+    print("\n| lockstep 3v2, 3 cmac keepers + recorder | cycles/s (median) | runs | CPU ms per "
+          "cycle, all processes (median) | runs |")
+    print("|---|---|---|---|---|")
     for name, values in rates.items():
         print(f"| {name} | {float(np.median(values)):.0f} | "
-              + ", ".join(f"{v:.0f}" for v in values) + " |")
+              + ", ".join(f"{v:.0f}" for v in values)
+              + f" | {float(np.median(cpus[name])):.2f} | "
+              + ", ".join(f"{v:.2f}" for v in cpus[name]) + " |")
     ratio = [b / a for a, b in zip(rates["baseline"], rates["this tree"])]
-    print(f"\nthis tree / baseline per pair: {', '.join(f'{x:.2f}' for x in ratio)}; median "
-          f"{float(np.median(ratio)):.2f}; load average at the end {os.getloadavg()[0]:.1f}")
+    cratio = [b / a for a, b in zip(cpus["baseline"], cpus["this tree"])]
+    print(f"\nthis tree / baseline per pair: cycles/s {', '.join(f'{x:.2f}' for x in ratio)} "
+          f"(median {float(np.median(ratio)):.2f}); CPU per cycle "
+          f"{', '.join(f'{x:.2f}' for x in cratio)} (median {float(np.median(cratio)):.2f}); "
+          f"load average at the end {os.getloadavg()[0]:.1f}")
     return 0
 
 
