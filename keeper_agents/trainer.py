@@ -206,6 +206,11 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
     evaluate each NEAT generation's champion on a game of its own)."""
     task = make_task(cfg)
     reps = representations or build_representations(cfg, task)
+    if cfg.population_parallel:
+        from keeper_agents.representations.neat_policy import NeatPolicy
+        if cfg.evaluate or not all(isinstance(r, NeatPolicy) for r in reps):
+            raise ValueError("population_parallel: trains neat representations only (not "
+                             f"{reps[0].name}, not with evaluate)")
     n = task.n_keepers
     keepers = [SmdpKeeper(reps[0] if cfg.shared else reps[k], learning=not cfg.evaluate)
                for k in range(n)]
@@ -249,9 +254,6 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
     try:
         if cfg.population_parallel:
             from keeper_agents.neat_generations import train_generations
-            from keeper_agents.representations.neat_policy import NeatPolicy
-            if cfg.evaluate or not all(isinstance(r, NeatPolicy) for r in reps):
-                raise ValueError("population_parallel trains neat representations only")
             res = train_generations(task, reps, cfg.hours, cfg.seed, noise=cfg.noise,
                                     after_generation=after_episode, on_episode=on_episode_rows)
             ends, holds, total = res.sim_hours, res.hold_time_s, res.total_cycles

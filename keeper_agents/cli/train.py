@@ -50,6 +50,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--params-file", type=existing_file,
                    help="YAML/JSON mapping of representation parameters")
     p.add_argument("--shared", action="store_true", help="one learner shared by all keepers")
+    p.add_argument("--population-parallel", action="store_true",
+                   help="neat: a whole generation at once in the batched kernel, genome j on "
+                        "its own game (keeper_agents.neat_generations)")
     p.add_argument("--no-noise", action="store_true", help="noise-free simulator")
     p.add_argument("--checkpoint-every", type=number("[0, 100000]"), default=0.0,
                    metavar="HOURS", help="also checkpoint every HOURS simulated hours")
@@ -90,7 +93,8 @@ def main(argv: list[str] | None = None) -> int:
                           hours=args.hours, seed=args.seed,
                           params=params, shared=args.shared, noise=not args.no_noise,
                           checkpoint_every_hours=args.checkpoint_every, init_from=args.init_from,
-                          evaluate=args.evaluate, max_wall_s=60.0 * args.max_wall_minutes)
+                          evaluate=args.evaluate, max_wall_s=60.0 * args.max_wall_minutes,
+                          population_parallel=args.population_parallel)
         if not cfg.init_from:
             resolved_config(cfg)  # validate name and parameters before starting
         make_task(cfg)

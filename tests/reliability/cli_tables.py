@@ -82,7 +82,7 @@ BAD_VALUES: list[Case] = [
         *_numeric("--max-wall-minutes", skip=("-1",)), (["--max-wall-minutes", "-1"], "-1"),
         (["--task", "100v2"], "--task"), (["--task", "3x2"], "--task"),
         (["--task", "1v1"], "--task"), (["--representation", "bogus"], "bogus"),
-        (["--physics", "v8"], "physics"),
+        (["--physics", "v8"], "physics"), (["--population-parallel"], "population_parallel"),
         (["--param", "alpha=.nan"], "alpha"), (["--param", "alpha=.inf"], "alpha"),
         (["--param", "alpha=-1"], "alpha"), (["--param", "alpha=x"], "alpha"),
         (["--param", "alpha=[1]"], "alpha"), (["--param", "n_tilings=2.5"], "n_tilings"),
