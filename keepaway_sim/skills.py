@@ -311,9 +311,17 @@ EPS = 0.0001                 # UvA EPSILON
 @njit(cache=True)
 def ut_dash_state(power, px, py, vx, vy, direction, pr):
     """predictStateAfterDash: (x, y, vx, vy) after a noise-free dash of ``power``."""
+    return _dash_cs(power, px, py, vx, vy, math.cos(direction), math.sin(direction), pr)
+
+
+# The *_cs variants take (and pass on) the cosine and sine of the body angle, so the prediction
+# loops compute them once per body angle instead of in every step (the same values).
+@njit(cache=True)
+def _dash_cs(power, px, py, vx, vy, c, s_, pr):
+    """ut_dash_state with the direction's cos c and sin s_ given."""
     a = power * pr[L.DASH_POWER_RATE] * pr[L.EFFORT]
-    vx += a * math.cos(direction)
-    vy += a * math.sin(direction)
+    vx += a * c
+    vy += a * s_
     s = math.sqrt(vx * vx + vy * vy)
     if s > pr[L.PLAYER_SPEED_MAX]:
         vx *= pr[L.PLAYER_SPEED_MAX] / s
@@ -333,19 +341,36 @@ def ut_angle_for_turn(ang, speed, pr):
 @njit(cache=True)
 def ut_turn_state(moment, px, py, vx, vy, b, pr):
     """predictStateAfterTurn: (x, y, vx, vy, body) after turn(moment) (then rolling)."""
-    b = norm_angle(b + moment * DEG / (1.0 + pr[L.INERTIA_MOMENT] * math.sqrt(vx * vx + vy * vy)))
-    px, py, vx, vy = ut_dash_state(0.0, px, py, vx, vy, b, pr)
+    px, py, vx, vy, b, _, _ = _turn_cs(moment, px, py, vx, vy, b, pr)
     return px, py, vx, vy, b
+
+
+@njit(cache=True)
+def _turn_cs(moment, px, py, vx, vy, b, pr):
+    """ut_turn_state, also returning the new body angle's cos and sin."""
+    b = norm_angle(b + moment * DEG / (1.0 + pr[L.INERTIA_MOMENT] * math.sqrt(vx * vx + vy * vy)))
+    c = math.cos(b)
+    s_ = math.sin(b)
+    px, py, vx, vy = _dash_cs(0.0, px, py, vx, vy, c, s_, pr)
+    return px, py, vx, vy, b, c, s_
 
 
 @njit(cache=True)
 def ut_apply(ct, arg, px, py, vx, vy, b, pr):
     """predictStateAfterCommand for a dash or turn (anything else: rolling)."""
-    if ct == CMD_TURN:
-        return ut_turn_state(arg, px, py, vx, vy, b, pr)
-    power = arg if ct == CMD_DASH else 0.0
-    px, py, vx, vy = ut_dash_state(power, px, py, vx, vy, b, pr)
+    px, py, vx, vy, b, _, _ = _apply_cs(ct, arg, px, py, vx, vy, b, math.cos(b), math.sin(b),
+                                        pr)
     return px, py, vx, vy, b
+
+
+@njit(cache=True)
+def _apply_cs(ct, arg, px, py, vx, vy, b, c, s_, pr):
+    """ut_apply with the body's cos c and sin s_; returns the new state and its cos, sin."""
+    if ct == CMD_TURN:
+        return _turn_cs(arg, px, py, vx, vy, b, pr)
+    power = arg if ct == CMD_DASH else 0.0
+    px, py, vx, vy = _dash_cs(power, px, py, vx, vy, c, s_, pr)
+    return px, py, vx, vy, b, c, s_
 
 
 @njit(cache=True)
@@ -354,8 +379,12 @@ def ut_power_for_dash(rx, ry, b, vx, vy, cycles, pr):
 
     Negative when the point lies behind or the player would overshoot (UT dashes backwards).
     """
-    c = math.cos(b)
-    s = math.sin(b)
+    return _power_cs(rx, ry, math.cos(b), math.sin(b), vx, vy, cycles, pr)
+
+
+@njit(cache=True)
+def _power_cs(rx, ry, c, s, vx, vy, cycles, pr):
+    """ut_power_for_dash with the body's cos c and sin s given."""
     d = rx * c + ry * s
     if cycles <= 0:
         cycles = 1
@@ -374,12 +403,19 @@ def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     Turns while the point lies more than 0.9/2/3 kickable distances (by distance) off the body
     line through the rolled-out position, or lies behind farther than dist_back; at most 5.
     """
+    return _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, math.cos(b),
+                            math.sin(b), pr)
+
+
+@njit(cache=True)
+def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, pr):
+    """ut_turn_towards with the body's cos cb and sin sb_ given."""
     qx = px
     qy = py
     qvx = vx
     qvy = vy
     for _ in range(min(cycles, 4)):
-        qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, b, pr)
+        qx, qy, qvx, qvy = _dash_cs(0.0, qx, qy, qvx, qvy, cb, sb_, pr)
     kick = pr[L.KICKABLE_DIST]
     d_now = math.sqrt((tx - px) ** 2 + (ty - py) ** 2)
     # (the UT code's first "> 30 -> 4.0" case is overwritten by the "> 20" case)
@@ -388,7 +424,7 @@ def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     dy = ty - qy
     d_pred = math.sqrt(dx * dx + dy * dy)
     ang_dir = math.atan2(dy, dx)
-    line = abs(dx * math.sin(b) - dy * math.cos(b))
+    line = abs(dx * sb_ - dy * cb)
     ang_to = norm_angle(ang_dir - b)
     ang_to0 = ang_to  # UT's angTmp is 180 unless angTo is exactly 0 (operator precedence)
     sx = px
@@ -404,15 +440,15 @@ def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
                                    pr)
         if turn == 0:
             first = moment
-        sx, sy, svx, svy, sb = ut_turn_state(moment, sx, sy, svx, svy, sb, pr)
-        line = abs(dx * math.sin(sb) - dy * math.cos(sb))
+        sx, sy, svx, svy, sb, c, s_ = _turn_cs(moment, sx, sy, svx, svy, sb, pr)
+        line = abs(dx * s_ - dy * c)
         ang_to = norm_angle(ang_dir - sb)
         turn += 1
     if turn > 1 and cycles < 4 and d_pred < dist_back:
         moment = ut_angle_for_turn(norm_angle(ang_dir + math.pi - b),
                                    math.sqrt(vx * vx + vy * vy), pr)
-        sx, sy, svx, svy, sb = ut_turn_state(moment, px, py, vx, vy, b, pr)
-        if abs(dx * math.sin(sb) - dy * math.cos(sb)) < TURN_BACK_CHECK * kick:
+        sx, sy, svx, svy, sb, c, s_ = _turn_cs(moment, px, py, vx, vy, b, pr)
+        if abs(dx * s_ - dy * c) < TURN_BACK_CHECK * kick:
             return True, moment  # turn around and intercept with the back
     return turn > 0, first
 
@@ -420,10 +456,16 @@ def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
 @njit(cache=True)
 def ut_move_command(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     """predictCommandToMoveToPos: (CMD_TURN, moment) or (CMD_DASH, power) toward (tx, ty)."""
-    turn, moment = ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr)
+    return _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, math.cos(b), math.sin(b), pr)
+
+
+@njit(cache=True)
+def _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr):
+    """ut_move_command with the body's cos cb and sin sb given."""
+    turn, moment = _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr)
     if turn:
         return CMD_TURN, moment
-    return CMD_DASH, ut_power_for_dash(tx - px, ty - py, b, vx, vy, cycles, pr)
+    return CMD_DASH, _power_cs(tx - px, ty - py, cb, sb, vx, vy, cycles, pr)
 
 
 @njit(cache=True)
@@ -451,6 +493,16 @@ def ut_cycles_to_point(k, tx, ty, own, pos, vel, body, pr):
     Turns (and turn-like backward dashes) are simulated; then the agent itself (own) simulates
     every move, another player is credited full-power dashes (ut_cycles_for_distance).
     """
+    return _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, NO_CAP)
+
+
+NO_CAP = 1 << 30
+
+
+@njit(cache=True)
+def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
+    """ut_cycles_to_point, except that a count that reaches ``cap`` is returned at once (the
+    answer is then some value >= cap, not the exact one)."""
     kick = pr[L.KICKABLE_DIST]
     px = pos[k, 0]
     py = pos[k, 1]
@@ -460,22 +512,28 @@ def ut_cycles_to_point(k, tx, ty, own, pos, vel, body, pr):
     vx = vel[k, 0]
     vy = vel[k, 1]
     b = body[k]
+    cb = math.cos(b)
+    sb = math.sin(b)
     c = 0
-    ct, arg = ut_move_command(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
+    ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
     while (ct == CMD_TURN or (abs(norm_angle(b - ang_des)) > CYCLES_TURN_ANGLE
                               and ct == CMD_DASH and arg < 0.0)) and c < 50:
         c += 1
-        px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
+        px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, pr)
         if math.sqrt((tx - px) ** 2 + (ty - py) ** 2) < kick:
             return c
-        ct, arg = ut_move_command(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
+        if c >= cap:
+            return c
+        ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
     if not own:
-        dv = vx * math.cos(b) + vy * math.sin(b)
+        dv = vx * cb + vy * sb
         return c + ut_cycles_for_distance(math.sqrt((px - tx) ** 2 + (py - ty) ** 2), dv, pr)
     guard = 0
     while math.sqrt((tx - px) ** 2 + (ty - py) ** 2) > kick and guard < 100:
-        ct, arg = ut_move_command(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
-        px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
+        if c >= cap:
+            return c
+        ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
+        px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, pr)
         c += 1
         guard += 1
     return c
@@ -503,23 +561,44 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
     distance allows it is predicted (ut_cycles_to_point; ``own`` is the viewer, which simulates
     itself); the first t that someone reaches wins, ties to the lower index. (-1, 100) if nobody.
     Simplification: UT stops looking for teammates once an opponent has been found faster.
+
+    Only who reaches it within t cycles matters at t, so predictions stop at t + 1 cycles (or at
+    the best so far); if nobody ever reaches it, the last t with candidates is predicted again
+    in full for the answer's player.
     """
     smax = pr[L.PLAYER_SPEED_MAX]
     best_k = -1
+    best_t = -1
+    best_cut = False
     for t in range(int(pr[L.WHEN_TO_INTERCEPT]) + 1):
         x, y = ut_ball_after(t, pos, vel, ball, pr)
         mint = 100
         kt = -1
+        cut = False
         for k in range(first, first + count):
             if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / smax < t + 1:
-                c = ut_cycles_to_point(k, x, y, k == own, pos, vel, body, pr)
+                cap = min(mint, t + 1)
+                c = _cycles_to_point_cap(k, x, y, k == own, pos, vel, body, pr, cap)
+                if c >= cap and cap < mint:
+                    cut = True  # c is a stand-in >= t + 1: kt may not be the exact argmin
                 if c < mint:
                     mint = c
                     kt = k
         if kt >= 0:
             best_k = kt
+            best_t = t
+            best_cut = cut
         if mint <= t:
-            return kt, t
+            return kt, t  # exact: a count <= t is never cut
+    if best_cut:
+        x, y = ut_ball_after(best_t, pos, vel, ball, pr)
+        mint = 100
+        for k in range(first, first + count):
+            if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / smax < best_t + 1:
+                c = _cycles_to_point_cap(k, x, y, k == own, pos, vel, body, pr, mint)
+                if c < mint:
+                    mint = c
+                    best_k = k
     return best_k, 100
 
 
@@ -772,20 +851,28 @@ TRAVEL_SLACK = 1e-6           # metres added to ut_max_travel against rounding
 
 
 @njit(cache=True)
-def ut_max_travel(r, speed, pr):
+def ut_travel_rate(pr):
+    """w = a / (1 - decay) of ut_max_travel (0 when the decay is not in (0, 1))."""
+    d = pr[L.PLAYER_DECAY]
+    if not 0.0 < d < 1.0:
+        return 0.0
+    return max(abs(pr[L.MIN_POWER]), abs(pr[L.MAX_POWER])) * abs(
+        pr[L.DASH_POWER_RATE] * pr[L.EFFORT]) / (1.0 - d)
+
+
+@njit(cache=True)
+def ut_max_travel(r, speed, dr, w, pr):
     """Upper bound on the distance a player at ``speed`` covers in its next r predicted moves
-    (ut_dash_state / ut_turn_state): a move adds at most a = max |power| x dash_power_rate x
-    effort to the speed, caps it at player_speed_max, moves, decays. So the k-th move's length
-    u_k <= min(speed max, decay u_(k-1) + a), and with w = a / (1 - decay) the sum is at most
-    r w + (speed - decay w)(1 - decay^r) / (1 - decay). Lets a prediction stop at once when
-    its target is out of reach (the same answer, sooner)."""
+    (ut_dash_state / ut_turn_state); dr = decay^r (rounding allowed), w = ut_travel_rate(pr).
+    A move adds at most a = max |power| x dash_power_rate x effort to the speed, caps it at
+    player_speed_max, moves, decays: the k-th move's length u_k <= min(speed max,
+    decay u_(k-1) + a), so with w = a / (1 - decay) the sum is at most
+    r w + (speed - decay w)(1 - decay^r) / (1 - decay). Lets a prediction stop at once when its
+    target is out of reach (the same answer, sooner)."""
     bound = r * pr[L.PLAYER_SPEED_MAX]
     d = pr[L.PLAYER_DECAY]
     if 0.0 < d < 1.0:
-        a = max(abs(pr[L.MIN_POWER]), abs(pr[L.MAX_POWER])) * abs(pr[L.DASH_POWER_RATE]
-                                                                   * pr[L.EFFORT])
-        w = a / (1.0 - d)
-        bound = min(bound, r * w + (speed - d * w) * (1.0 - d ** r) / (1.0 - d))
+        bound = min(bound, r * w + (speed - d * w) * (1.0 - dr) / (1.0 - d))
     return bound
 
 
@@ -802,18 +889,31 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
     kick = pr[L.KICKABLE_DIST]
     smax = pr[L.PLAYER_SPEED_MAX]
     limit = int(pr[L.WHEN_TO_INTERCEPT])
+    # i's position rolled out 0..4 cycles without commands (the same for every t >= 4)
+    cb0 = math.cos(body[i])
+    sb0 = math.sin(body[i])
+    rx1, ry1, rvx, rvy = _dash_cs(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], cb0, sb0, pr)
+    rx2, ry2, rvx, rvy = _dash_cs(0.0, rx1, ry1, rvx, rvy, cb0, sb0, pr)
+    rx3, ry3, rvx, rvy = _dash_cs(0.0, rx2, ry2, rvx, rvy, cb0, sb0, pr)
+    rx4, ry4, rvx, rvy = _dash_cs(0.0, rx3, ry3, rvx, rvy, cb0, sb0, pr)
+    d = pr[L.PLAYER_DECAY]
+    w = ut_travel_rate(pr)
     first = 100
     t = 0
     bx = 0.0
     by = 0.0
     while t <= limit and t <= first + INTERCEPT_EXTRA and ut_in_field(bx, by):
         bx, by = ut_ball_after(t, pos, vel, ball, pr)
-        qx = pos[i, 0]
-        qy = pos[i, 1]
-        qvx = vel[i, 0]
-        qvy = vel[i, 1]
-        for _ in range(min(t, 4)):
-            qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, body[i], pr)
+        if t == 0:
+            qx, qy = pos[i, 0], pos[i, 1]
+        elif t == 1:
+            qx, qy = rx1, ry1
+        elif t == 2:
+            qx, qy = rx2, ry2
+        elif t == 3:
+            qx, qy = rx3, ry3
+        else:
+            qx, qy = rx4, ry4
         if (math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) / smax > t + kick
                 or not ut_in_field(bx, by)):
             t += 1
@@ -823,12 +923,18 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
         vx = vel[i, 0]
         vy = vel[i, 1]
         b = body[i]
+        cb = cb0
+        sb = sb0
+        dr = d ** t  # decay^(moves left), kept by division (a bound needs no exact powers)
         for s in range(t):
-            if math.sqrt((px - bx) ** 2 + (py - by) ** 2) > kick + ut_max_travel(
-                    t - s, math.sqrt(vx * vx + vy * vy), pr) + TRAVEL_SLACK:
-                break  # cannot come within kickable in the moves left: t is not reachable
-            ct, arg = ut_move_command(bx, by, t - s, MOVE_DIST_BACK, px, py, vx, vy, b, pr)
-            px, py, vx, vy, b = ut_apply(ct, arg, px, py, vx, vy, b, pr)
+            r = t - s
+            if math.sqrt((px - bx) ** 2 + (py - by) ** 2) > kick + TRAVEL_SLACK + ut_max_travel(
+                    r, math.sqrt(vx * vx + vy * vy), dr, w, pr):
+                break  # cannot come within kickable in the moves left
+            if d > 0.0:
+                dr /= d
+            ct, arg = _move_cs(bx, by, r, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
+            px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, pr)
         if math.sqrt((px - bx) ** 2 + (py - by) ** 2) < kick:
             first = t
             break  # without the old-point hysteresis the first reachable point is chosen
@@ -844,12 +950,16 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
             carg2[i] = 0.0
             return first
     bx, by = ut_ball_after(first, pos, vel, ball, pr)
-    qx = pos[i, 0]
-    qy = pos[i, 1]
-    qvx = vel[i, 0]
-    qvy = vel[i, 1]
-    for _ in range(min(first, 4)):
-        qx, qy, qvx, qvy = ut_dash_state(0.0, qx, qy, qvx, qvy, body[i], pr)
+    if first == 0:
+        qx, qy = pos[i, 0], pos[i, 1]
+    elif first == 1:
+        qx, qy = rx1, ry1
+    elif first == 2:
+        qx, qy = rx2, ry2
+    elif first == 3:
+        qx, qy = rx3, ry3
+    else:
+        qx, qy = rx4, ry4
     if math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) < INTERCEPT_STAY:
         # CMD_ILLEGAL -> intercept() turns to the (own frame's) angle 0
         a0 = 0.0 if side > 0.0 else math.pi
