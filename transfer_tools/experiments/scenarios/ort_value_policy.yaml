@@ -21,11 +21,9 @@ arms:
     collect: {tuples: 1000, learning: false, keepers: [0]}         # paper: one keeper, 1,000
     method: value_to_policy
     method_params: {generations: 100, holdout: 0.0}   # paper: 100 generations, all tuples
-    target: {representation: neat, task: 3v2, hours: 40.0, shared: true,   # budget, not paper
-             population_parallel: true}   # a generation at once in the batched kernel
+    target: {representation: neat, task: 3v2, hours: 40.0, shared: true}   # budget, not paper
   - name: neat
-    target: {representation: neat, task: 3v2, hours: 40.0, shared: true,
-             population_parallel: true}
+    target: {representation: neat, task: 3v2, hours: 40.0, shared: true}
 comparisons:
   - {transfer: rbf_to_neat, baseline: neat}
 claims:
