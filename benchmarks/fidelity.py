@@ -91,6 +91,8 @@ ABLATIONS = [
            keepaway={"perception": "exact"}),
     Switch("perception (world models)", "every player acts on the true state",
            keepaway={"perception": "full"}),
+    Switch("world models: collision detection", "a collision goes unnoticed until the next see",
+           keepaway={"wm_collision": False}),
     Switch("UT pass (kickTo)", "simplified pass kick", keepaway={"ut_pass": False}),
     Switch("UT holdBall", "simplified hold", keepaway={"ut_hold": False}),
     Switch("UT moveToPos (7 deg, negative dashes)", "simplified movement",

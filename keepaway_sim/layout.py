@@ -72,7 +72,8 @@ PERCEPTION = 54
 SEE_NOISE_OFF = 55        # = cycle_noise_size: where a cycle's see uniforms start
 RESET_SEE_NOISE_OFF = 56  # = reset_noise_size: where a reset's see uniforms start
 UT_INTERCEPT_CLOSE = 57
-N_PARAMS = 58
+WM_COLLISION = 58        # perception.py: UT collision detection after sense_body
+N_PARAMS = 59
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

@@ -201,6 +201,14 @@ class KeepawayParams:
     into nothing, and with every velocity zero no noise moves anyone again (server19, always
     hold, perception "server": one of 16 games of seed 0 within 1,700 cycles; the real
     server's episodes end, so something there breaks the tie that is not modelled here)."""
+    wm_collision: bool = True
+    """World models (perception "server"/"exact") detect the agent's own collisions as the UT
+    players do (WorldModel::updateAgentAndBallAfterSense): when sense_body's speed is (near) zero
+    or reversed and much smaller than the speed its command predicted, with the ball close, the
+    agent collided; if the ball is closer than any other player, the believed ball is put 0.2 m
+    from the agent and its velocity multiplied by -0.1 (as the server does on a collision), and
+    the agent's own position is the command's prediction. False: the collision goes unnoticed
+    until the next see (the ball believed still rolling at pass speed through the receiver)."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

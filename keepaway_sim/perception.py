@@ -29,6 +29,11 @@ Sources (read through the project's search tool):
   limits), players without a number are mapped to the nearest unseen player of their team.
   Confidence = 1 - (cycles since seen) / 100; players are predicted above 0.88
   (PlayerSettings player_conf_thr), the ball is trusted above 0.90 (ball_conf_thr).
+  updateAgentAndBallAfterSense also detects the agent's collisions (sensed_collision; the ball
+  then bounces in the world model as in the server: KeepawayParams.wm_collision).
+- The Keepaway start script (tjpalmer/keepaway keepaway.sh, unrestricted_vision=1) runs the
+  server with visible_angle 360, so VisualSenderPlayer's view cone (|direction| < visible
+  angle / 2) holds every object: there is no view cone or neck to model here.
 Not modelled: the agent localises itself from flags with a particle filter; here its position
 at a see is the true one and its neck angle the true one rounded to a degree (the error the
 furthest line's direction leaves). ``perception = "exact"`` keeps the timing and prediction but
@@ -43,9 +48,9 @@ import numpy as np
 from numba import njit
 
 from keepaway_sim import layout as L
-from keepaway_sim.physics import CMD_KICK, CMD_TURN, DEG, clamp, kick_accel, norm_angle
+from keepaway_sim.physics import CMD_DASH, CMD_KICK, CMD_TURN, DEG, clamp, kick_accel, norm_angle
 from keepaway_sim.referee import kickable
-from keepaway_sim.skills import intercept
+from keepaway_sim.skills import EPS, intercept, ut_dash_state
 
 QUANTIZE_STEP = 0.1          # server quantize_step (players and ball)
 DIST_ROUND = 0.1             # outer quantisation of distances
@@ -61,6 +66,13 @@ CONF_DECAY = 0.01            # Object::getConfidence: 1 - cycles since seen / 10
 PLAYER_CONF_THR = 0.88       # PlayerSettings: dPlayerConfThr
 BALL_CONF_THR = 0.90         # PlayerSettings: dBallConfThr
 OPP_STEP_FASTEST = 0.3       # fastest opponent's predicted step towards the ball (m)
+COLL_STILL_DIST = 0.8        # updateAgentAndBallAfterSense: a stopped agent this close to the ball
+COLL_NEAR_EXTRA = 0.5        # ... a reversed agent within kickable distance + this of the ball
+COLL_SMALL_VEL = 0.08        # ... per-axis speed counted as a sign change (error range)
+COLL_SLOWED = 0.25           # ... sensed speed below this share of the predicted one
+COLL_MOVING = 0.01           # ... predicted speed above which a zero sensed speed is a stop
+COLL_BALL_GAP = 0.2          # updateBallForCollision: the ball is put this far from the agent
+COLL_BALL_VEL = -0.1         # ... and its velocity multiplied by this (as the server does)
 N_PHASES = 4                 # visual ticks per see at normal width, high quality
 
 
@@ -189,6 +201,49 @@ def fastest_opponent(a, n, m, wpos, wvel, wbody, pr):
 
 
 @njit(cache=True)
+def _sgn(x):
+    """UvA sign(): 1 for x > 0, else -1."""
+    return 1 if x > 0.0 else -1
+
+
+@njit(cache=True)
+def sensed_collision(a, n, m, pr, wp, wv, wconf_a, ctype, carg1, b_cmd, svx, svy):
+    """UT updateAgentAndBallAfterSense's collision test for agent a, whose command moved it
+    from its believed (wp[a], wv[a]) with body b_cmd: (collided, ball involved, predicted x, y).
+    A dash or turn is predicted (predictStateAfterCommand); after a kick or no command the
+    velocity stays last cycle's. Collided: sensed speed (svx, svy) ~0 while a move was predicted
+    and the ball within 0.8 m, or ~0 with the ball overlapping, or reversed on both axes (or
+    within 0.08) and below a quarter of the prediction with the ball within kickable + 0.5 m;
+    the ball is involved if it is closer than every other player believed (conf >= 0.88)."""
+    ball = n + m
+    px = wp[a, 0]
+    py = wp[a, 1]
+    vx = wv[a, 0]
+    vy = wv[a, 1]
+    if ctype[a] == CMD_DASH:
+        px, py, vx, vy = ut_dash_state(carg1[a], px, py, vx, vy, b_cmd, pr)
+    elif ctype[a] == CMD_TURN:
+        px, py, vx, vy = ut_dash_state(0.0, px, py, vx, vy, b_cmd, pr)
+    dball = math.sqrt((px - wp[ball, 0]) ** 2 + (py - wp[ball, 1]) ** 2)
+    sn = math.sqrt(svx * svx + svy * svy)
+    sp = math.sqrt(vx * vx + vy * vy)
+    hit = ((sn < EPS and sp > COLL_MOVING and dball < COLL_STILL_DIST)
+           or (dball < pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE] and sn < EPS)
+           or (dball < pr[L.KICKABLE_DIST] + COLL_NEAR_EXTRA and sn > EPS
+               and (_sgn(vx) != _sgn(svx) or abs(vx) < COLL_SMALL_VEL)
+               and (_sgn(vy) != _sgn(svy) or abs(vy) < COLL_SMALL_VEL)
+               and sn < COLL_SLOWED * sp))
+    if not hit:
+        return False, False, px, py
+    dplayer = 1000.0  # getClosestInSetTo(OBJECT_SET_PLAYERS, agent): UvA's start value
+    for j in range(n + m):
+        if j != a and wconf_a[j] >= PLAYER_CONF_THR:
+            dplayer = min(dplayer, math.sqrt((wp[j, 0] - wp[a, 0]) ** 2
+                                             + (wp[j, 1] - wp[a, 1]) ** 2))
+    return True, dball < dplayer, px, py
+
+
+@njit(cache=True)
 def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1, carg2,
                  predict_players, exact):
     """updateAfterSenseMessage of agent a: own state from sense_body, the ball and (if asked)
@@ -197,6 +252,7 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, c
     ball = p
     wp = wpos[a]
     wv = wvel[a]
+    b_cmd = wbody[a, a]  # the body its command was sent with
     # own body angle: the turn it sent, at the speed it believed it had
     if ctype[a] == CMD_TURN:
         speed = math.sqrt(wv[a, 0] ** 2 + wv[a, 1] ** 2)
@@ -227,10 +283,28 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, c
                 wv[ball, 0] = 0.0
                 wv[ball, 1] = 0.0
                 break
-    # own position: moved by the sensed speed / decay; velocity = the sensed one
+    # own position: moved by the sensed speed / decay; velocity = the sensed one; after a
+    # collision (KeepawayParams.wm_collision) the command's prediction, and the ball bounced
     svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
-    wp[a, 0] += svx / pr[L.PLAYER_DECAY]
-    wp[a, 1] += svy / pr[L.PLAYER_DECAY]
+    hit = False
+    with_ball = False
+    px = 0.0
+    py = 0.0
+    if pr[L.WM_COLLISION] > 0.0:
+        hit, with_ball, px, py = sensed_collision(a, n, m, pr, wp, wv, wconf[a], ctype, carg1,
+                                                  b_cmd, svx, svy)
+    if hit:
+        if with_ball:  # updateBallForCollision
+            ang = math.atan2(wp[ball, 1] - py, wp[ball, 0] - px)
+            wp[ball, 0] = px + COLL_BALL_GAP * math.cos(ang)
+            wp[ball, 1] = py + COLL_BALL_GAP * math.sin(ang)
+            wv[ball, 0] *= COLL_BALL_VEL
+            wv[ball, 1] *= COLL_BALL_VEL
+        wp[a, 0] = px
+        wp[a, 1] = py
+    else:
+        wp[a, 0] += svx / pr[L.PLAYER_DECAY]
+        wp[a, 1] += svy / pr[L.PLAYER_DECAY]
     wv[a, 0] = svx
     wv[a, 1] = svy
     # other players

@@ -243,3 +243,64 @@ def test_each_view_computes_only_its_players_command_with_the_same_result():
         if game.step({k: int(acts[k]) for k in game.deciding_keepers()}).done:
             game.reset()
     assert checked == 400 and passes > 5
+
+
+def _collision_scene(true_vel_x, wm_collision=True, mate_at=10.0):
+    """Keeper 0 believed at (0, 0) moving 0.5 m/cycle along its body (0 rad), dashing 100 at a
+    ball believed at (2, 0) rolling back at 1 m/cycle; sense_body then reports true_vel_x."""
+    from keepaway_sim.params import pack_params
+    from keepaway_sim.perception import make_world_model, sense_update
+
+    task = TaskConfig(3, 2)
+    pr = pack_params(task, keepaway=KeepawayParams(perception="exact", wm_collision=wm_collision))
+    n, m = 3, 2
+    p = n + m
+    wpos, wvel, wbody, wconf, _ = make_world_model(n, m)
+    others = [(mate_at, 0.0), (-10.0, 10.0), (10.0, 10.0), (-10.0, -10.0)]
+    for j, xy in enumerate(others, start=1):
+        wpos[0, j] = xy
+    wpos[0, p] = (2.0, 0.0)
+    wvel[0, 0] = (0.5, 0.0)
+    wvel[0, p] = (-1.0, 0.0)
+    wconf[0, :] = 1.0
+    pos = np.zeros((p + 1, 2))
+    vel = np.zeros((p + 1, 2))
+    vel[0] = (true_vel_x, 0.0)
+    body = np.zeros(p)
+    ctype = np.zeros(p, dtype=np.int64)
+    ctype[0] = 1  # CMD_DASH
+    carg1 = np.zeros(p)
+    carg1[0] = 100.0
+    sense_update(0, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1,
+                 np.zeros(p), False, True)
+    return wpos[0], wvel[0]
+
+
+def test_world_model_detects_a_collision_with_the_ball_as_the_ut_players():
+    # predicted: v = 0.5 + 100 * 0.006 = 1.1 -> x = 1.1, v = 0.44; ball rolls to (1.0, 0) at
+    # -0.94. Sensed -0.04: reversed (sign), slower than 0.25 * 0.44, ball 0.1 m away -> a
+    # collision with the ball (the closest player is 8.9 m away): the ball is put 0.2 m from
+    # the agent towards where it was (0.9, 0) and bounces: -0.94 * -0.1 = 0.094
+    wp, wv = _collision_scene(-0.04)
+    assert wp[0] == pytest.approx((1.1, 0.0))
+    assert wv[0] == pytest.approx((-0.04, 0.0))
+    assert wp[5] == pytest.approx((0.9, 0.0))
+    assert wv[5] == pytest.approx((0.094, 0.0))
+    # without the UT detection: moved by the sensed speed / decay, the ball rolls on
+    wp, wv = _collision_scene(-0.04, wm_collision=False)
+    assert wp[0] == pytest.approx((-0.1, 0.0))
+    assert wp[5] == pytest.approx((1.0, 0.0))
+    assert wv[5] == pytest.approx((-0.94, 0.0))
+
+
+def test_world_model_collision_needs_a_reversed_slow_agent_and_the_ball_closest():
+    # sensed 0.44 forward as predicted: no collision, the ball rolls on
+    wp, wv = _collision_scene(0.44)
+    assert wp[0] == pytest.approx((1.1, 0.0))  # 0 + 0.44 / 0.4
+    assert wv[5] == pytest.approx((-0.94, 0.0))
+    # reversed, but a teammate believed 0.05 m away is closer than the ball (0.1 m): a
+    # collision with a player; the agent takes the command's prediction, the ball rolls on
+    wp, wv = _collision_scene(-0.04, mate_at=0.05)
+    assert wp[0] == pytest.approx((1.1, 0.0))
+    assert wp[5] == pytest.approx((1.0, 0.0))
+    assert wv[5] == pytest.approx((-0.94, 0.0))
