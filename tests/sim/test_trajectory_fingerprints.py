@@ -87,27 +87,28 @@ def fingerprint(case) -> str:
     return h.hexdigest()
 
 
-# Recorded from main at ae51e09 (python tests/sim/test_trajectory_fingerprints.py).
+# Recorded from fidwm11 at 616ffde + the world models' collision detection (python
+# tests/sim/test_trajectory_fingerprints.py); the "full" cases are unchanged from ae51e09.
 FINGERPRINTS = {
     'api-3v2-v9-full': '5a43724bf31353ea8a5140f8be57e793d2a32c934ca34ebba9fc38bb1d606879',
-    'api-3v2-v9-server': 'e63a18190d65c5cd95b5564187cd53f09c4d301ae0d2ebfd34ba8944bbee197b',
+    'api-3v2-v9-server': 'e5adfae3daeb5cd708340dbe7622f8353d7b0cc23666d78c0f48b45fa43d8f9a',
     'api-3v2-server19-full': '4bd823ee6ef6e206c5a32868e4eda30e98427c64898c986491fcbdcdaada244e',
-    'api-3v2-server19-server': 'afe7343d3d87008ee6188f5e0ab1422f0ab6e1b5177b1e833531ee61086d56b1',
+    'api-3v2-server19-server': '1eebab1069c7bdc2668d64c75538a6d084d69375ac6ba6c7a935ff68b1cf5b29',
     'api-4v3-v9-full': '9a92a592d649038482f6ab26b81309aec494b9092fc2ddd3995ed8660543d735',
-    'api-4v3-v9-server': '27ad405e560776bb376709d02f6be86bced024e6500c3e7efe5c91cef5cd96fa',
+    'api-4v3-v9-server': 'c632877d6e26c8d6e84506481ac33c7baa24727ef75ec4d5add88994d95332e7',
     'api-4v3-server19-full': '0d7b586b8f0484120a957529a44aee98491b4a0b400149ac4fe0938a5ecd96ba',
-    'api-4v3-server19-server': '53f1874c10a20c7714792d81ff865c2fac39905346d0a4f64feccd83a7d22491',
+    'api-4v3-server19-server': '7b74de04bd10cf8b616a328309a6d2768a5da6f5af57100d2cac5e987cfa8905',
     'run-3v2-v9-full-hand': 'a1b6b2e674f8e688aa7ae556096855ef3156a00856fb77cc05b23c495b18aa29',
     'run-3v2-server19-server-random':
-        'fa872f856a641720c9f424f7f271ee890571b28e4efe9fa255a4ae0df068e0cf',
-    'run-5v4-v9-server-hand': 'e70cad0d407165c5f7d62818e21bfe13ef763b34a39adcf749fb6f45efb27c24',
+        'ccf3309f750fc241684e14964c0b1e61fd05c238dacd9eb2fc0a873842bd1193',
+    'run-5v4-v9-server-hand': '33124f741469574568c118919fdf48e0ac1777b32060a0fea495d7c704695615',
     'run-5v4-server19-full-hold':
         '5e283a4c1166d4bdb78eae9c14a00b5ab58a04c379e4bbfd9f0eee0b6f67c8ae',
-    'step-4v3-server19-server': 'bd2d0c403342220c2afdb20a42100af70561b7968bbc9704008f01b534ed8d07',
-    'api-3v2-v9-exact': '247bcb426ce6dcf13677861adb1ea9ad5601223eeba4c9561653011fec27f711',
+    'step-4v3-server19-server': 'e7f3a54441c63d1aa26df0f93429cf82a8318da061be5f89eadf72aa45e58b39',
+    'api-3v2-v9-exact': '54457586c5611be1140a4d5b3a592e369a8648e779094629a8f27d5f7128a7e7',
     'api-3v2-v9-full-simple': '1ecba57b49049d915daaecf5792a27c4a03d305088f525c59fc0cfa34c7f9757',
     'api-4v3-server19-server-ut-switches':
-        'd2e3533722e4a19c82648d36f15096766133d27331336c95260de59222011059',
+        '7838d81e580bddb71833baef27c0f9e222f4039703fb91f1f3fecfd5e8256e15',
 }
 
 
