@@ -1,12 +1,13 @@
 """Population-parallel NEAT: every genome of a generation plays at once in the batched kernel.
 
 Generation g is evaluated on games of its own: genome j plays its `episodes_per_genome`
-episodes on game (seed, g, j); keeper k of that game acts with genome j of keeper k's
-population (independent learners) or of the one shared population. Fitness = the mean hold time
-(s) of its episodes, as in on-line NEAT. `batched=True` steps all games together
-(keepaway_sim.BatchedGames with outside actions); `batched=False` plays them one after another
-on KeepawayGame: the same numbers bit for bit, the slow reference. Games that have played their
-episodes idle on until the generation's last one ends; those cycles are not training time.
+episodes on game (seed, g, j // CHUNK, j % CHUNK); keeper k of that game acts with genome j of
+keeper k's population (independent learners) or of the one shared population. Fitness = the
+mean hold time (s) of its episodes, as in on-line NEAT. `batched=True` steps each chunk's games
+together (keepaway_sim.BatchedGames with outside actions), chunks spread over `workers`
+processes; `batched=False` plays the games one after another on KeepawayGame: the same numbers
+bit for bit, the slow reference. A chunk's games that have played their episodes idle on until
+its last one ends; those cycles are not training time.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import numpy as np
 from keeper_agents.representations.neat_policy import CYCLE_S, NeatPolicy
 
 CYCLES_PER_HOUR = 36_000
+CHUNK = 25
+"""genomes whose games are stepped together (part of the game seeds: fixed, not a tuning knob)"""
 
 
 @dataclass(frozen=True)
@@ -51,18 +54,43 @@ def _act(net, state: np.ndarray, scale: np.ndarray) -> int:
 
 
 def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = True,
-                    noise: bool = True) -> GenerationPlay:
-    """Play every genome's episodes of the current generation (no fitness assigned yet)."""
+                    noise: bool = True, pool=None) -> GenerationPlay:
+    """Play every genome's episodes of the current generation (no fitness assigned yet);
+    `pool` (a concurrent.futures executor) plays the chunks in other processes."""
     n = task.n_keepers
     if len(reps) not in (1, n):
         raise ValueError(f"need 1 or {n} NEAT populations, got {len(reps)}")
     gen = int(reps[0].generation)
     episodes = int(reps[0].params.episodes_per_genome)
     nets, scales = _networks(reps, n)
-    if not batched:
-        return _play_serial(task, nets, scales, (int(seed), gen), episodes, noise, gen)
+    jobs = [(task, nets[c:c + CHUNK], scales, (int(seed), gen, c // CHUNK), episodes, noise,
+             batched) for c in range(0, len(nets), CHUNK)]
+    done = pool.map(_play_chunk, jobs) if pool is not None else map(_play_chunk, jobs)
+    cycles: list[list[int]] = []
+    stepped = 0
+    for chunk_cycles, chunk_stepped in done:
+        cycles += chunk_cycles
+        stepped += chunk_stepped
+    return GenerationPlay(gen, cycles, stepped)
+
+
+def _play_chunk(job) -> tuple[list[list[int]], int]:
+    task, nets, scales, seed, episodes, noise, batched = job
+    return (_play_batched if batched else _play_serial)(task, nets, scales, seed, episodes,
+                                                        noise)
+
+
+def play_networks(task, nets: list, scales: list, seed, episodes: int, noise: bool = True
+                  ) -> tuple[list[list[int]], int]:
+    """Game b (seed (*seed, b)) plays `episodes` episodes with keeper k acting by nets[b][k]:
+    (episode lengths per game, cycles stepped). E.g. one champion on many games at once."""
+    return _play_batched(task, nets, scales, tuple(seed), episodes, noise)
+
+
+def _play_batched(task, nets, scales, seed: tuple, episodes: int, noise: bool):
     from keepaway_sim import BatchedGames
-    games = BatchedGames(task, len(nets), seed=(int(seed), gen), noise=noise, parallel=False)
+    n = task.n_keepers
+    games = BatchedGames(task, len(nets), seed=seed, noise=noise, parallel=False)
     left = np.full(len(nets), episodes, dtype=np.int64)
     cycles: list[list[int]] = [[] for _ in nets]
     acts = np.full((len(nets), n), -1, dtype=np.int64)
@@ -79,11 +107,10 @@ def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = Tru
         for b in np.flatnonzero(res.done & (left > 0)):
             cycles[b].append(int(res.episode_cycles[b]))
             left[b] -= 1
-    return GenerationPlay(gen, cycles, stepped)
+    return cycles, stepped
 
 
-def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool,
-                 gen: int) -> GenerationPlay:
+def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool):
     from keepaway_sim import KeepawayGame
     cycles: list[list[int]] = []
     stepped = 0
@@ -99,7 +126,26 @@ def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool,
                 mine.append(int(res.cycle))
                 game.reset()
         cycles.append(mine)
-    return GenerationPlay(gen, cycles, stepped)
+    return cycles, stepped
+
+
+def champion_episodes(task, reps: list[NeatPolicy], n_episodes: int, seed, n_games: int = 100,
+                      noise: bool = True) -> tuple[np.ndarray, int]:
+    """Hold times (s) of n_episodes greedy episodes of the champion(s) (every keeper's own
+    population's, or the shared one's), min(n_games, n_episodes) games at once: the first
+    ceil(N / B) episodes of each game, game by game, cut to N. Also the cycles stepped."""
+    n = task.n_keepers
+    champs = [r.champion() for r in reps]
+    if any(c is None for c in champs):
+        raise ValueError("no champion yet: a generation must complete first")
+    owner = [0 if len(reps) == 1 else k for k in range(n)]
+    nets = [reps[owner[k]].network(champs[owner[k]]) for k in range(n)]
+    scales = [reps[owner[k]].input_scale for k in range(n)]
+    b = max(1, min(int(n_games), int(n_episodes)))
+    per_game = -(-int(n_episodes) // b)
+    cycles, stepped = _play_batched(task, [nets] * b, scales, tuple(seed), per_game, noise)
+    flat = [c for eps in cycles for c in eps][:int(n_episodes)]
+    return 0.1 * np.array(flat, dtype=np.float64), stepped
 
 
 def assign_and_advance(reps: list[NeatPolicy], play: GenerationPlay) -> None:
@@ -134,14 +180,24 @@ class GenerationTraining:
 def train_generations(task, reps: list[NeatPolicy], hours: float, seed: int,
                       batched: bool = True, noise: bool = True,
                       after_generation: Callable[[float, list], None] | None = None,
-                      on_episode: Callable[[float, int, float], None] | None = None
-                      ) -> GenerationTraining:
+                      on_episode: Callable[[float, int, float], None] | None = None,
+                      workers: int = 1) -> GenerationTraining:
     """Evolve for `hours` simulated hours of genome episodes, a whole generation at a time.
 
     Episodes count in genome order (genome 0's, then genome 1's, ...), as if the genomes took
     turns; a generation whose episodes would end past `hours` is played but neither recorded
     nor used (the population does not advance), as a turn-taking run would stop mid-generation.
-    after_generation(end hours, reps) runs after each generation (e.g. a champion evaluation)."""
+    after_generation(end hours, reps) runs after each generation (e.g. a champion evaluation).
+    workers > 1 plays the chunks in that many processes (same numbers)."""
+    if workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+        with ProcessPoolExecutor(max_workers=int(workers)) as pool:
+            return _train(task, reps, hours, seed, batched, noise, after_generation, on_episode,
+                          pool)
+    return _train(task, reps, hours, seed, batched, noise, after_generation, on_episode, None)
+
+
+def _train(task, reps, hours, seed, batched, noise, after_generation, on_episode, pool):
     budget = int(round(hours * CYCLES_PER_HOUR))
     ends: list[float] = []
     holds: list[float] = []
@@ -152,7 +208,7 @@ def train_generations(task, reps: list[NeatPolicy], hours: float, seed: int,
             raise ValueError("a generation is half evaluated on-line; population-parallel "
                              "training starts at a generation boundary")
     while counted < budget:
-        play = play_generation(task, reps, seed, batched, noise)
+        play = play_generation(task, reps, seed, batched, noise, pool)
         stepped += play.simulated_cycles
         lengths = [c for eps in play.cycles for c in eps]
         if counted + sum(lengths) > budget:
