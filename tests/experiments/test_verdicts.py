@@ -35,6 +35,11 @@ def test_better_until_outside_the_tolerance_is_not_agree_and_names_both_numbers(
     assert check("better_until_h", paper=31.0, tolerance=0.1,
                  better_until_h=36.0)["verdict"] == V.SIZE
     assert check("better_until_h", paper=7.0, better_until_h=5.6)["verdict"] == V.AGREE
+    # better in every block of a 40 h run against the paper's 500 h: the run is too short
+    short = check("better_until_h", paper=500.0, better_until_h=40.0, horizon_h=40.0)
+    assert short["verdict"] == V.INCONCLUSIVE and "ends at 40 h" in short["reason"]
+    assert check("better_until_h", paper=500.0, better_until_h=30.0,
+                 horizon_h=40.0)["verdict"] == V.SIZE
 
 
 def test_better_until_without_a_span():
@@ -107,4 +112,4 @@ def test_compare_feeds_the_rules_holm_p_and_the_non_inferiority_interval(tmp_pat
     half = student.ppf(0.95, 6) * math.sqrt(5.0 / 6.0)
     assert d["final_diff_s"] == pytest.approx(-2.0)
     assert d["final_diff_low_s"] == pytest.approx(-2.0 - half)
-    assert d["better_until_h"] == 1.0
+    assert d["better_until_h"] == 1.0 and d["horizon_h"] == 2.0

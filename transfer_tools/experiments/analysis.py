@@ -73,7 +73,7 @@ def compare(sc: Scenario, blocks: dict, transfer: str, baseline: str) -> dict[st
         first = int(np.flatnonzero(~np.isnan(sx.mean))[0]) if np.any(~np.isnan(sx.mean)) else 0
         diff, low, high = stats.welch_diff_ci(x[:, -1], y[:, -1], level=1.0 - 2.0 * sc.alpha)
         d: dict[str, Any] = {
-            "blocks": n,
+            "blocks": n, "horizon_h": n * b,
             "transfer_first_s": _first(sx.mean), "baseline_first_s": _first(sy.mean),
             "first_block_p": _num(tests.p[first]) if n else None,
             "first_block_p_holm": _num(tests.p_holm[first]) if n else None,

@@ -10,8 +10,9 @@ the numbers it was read from. Significance is Holm-adjusted over a comparison's 
 - starts_higher: transfer's first block is higher with adjusted p < alpha -> agree; higher, not
   significant -> inconclusive; lower with adjusted p < alpha -> disagree.
 - better_until_h: H = end of the transfer-better significant span from the first block. With a
-  paper figure P: agree if |H - P| <= tolerance * P, else same direction, different size. No
-  such span: disagree if baseline is significantly better at first, else inconclusive.
+  paper figure P: agree if |H - P| <= tolerance * P, else same direction, different size
+  (inconclusive if the span lasts to the end of a run shorter than P). No such span: disagree
+  if baseline is significantly better at first, else inconclusive.
 - final_not_worse (non-inferiority): d = transfer - baseline in the last block with its
   two-sided (1 - 2 alpha) Welch interval (one-sided 1 - alpha bounds); margin m = tolerance *
   baseline's last-block mean. agree if low > -m; disagree if high < -m; else inconclusive.
@@ -74,6 +75,9 @@ def better_until_h(d: dict[str, Any], paper: float | None, tolerance: float,
     why = f"ours {_h(ours)}; {rule}"
     if paper is None or within(ours, paper, tolerance):
         return AGREE, why
+    horizon = d.get("horizon_h")
+    if horizon is not None and ours >= horizon - 1e-9 and paper > horizon:
+        return INCONCLUSIVE, f"{why}; better in every block, but the run ends at {_h(horizon)}"
     return SIZE, why
 
 
