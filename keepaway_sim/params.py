@@ -221,8 +221,11 @@ class KeepawayParams:
     """What the players act on (perception.py): "server" = world models built from the
     server's quantised see (2 of 3 cycles) and sense_body messages, as the UT players do;
     "exact" = the same timing and prediction without quantisation; "full" = the true state
-    every cycle (noise-free full-state mode). Still "full" by default: "server" is about 3x
-    slower per cycle and slows early learning (docs/benchmarks.md, Perception)."""
+    every cycle (noise-free full-state mode). Still "full" by default: under server19 neither
+    meets issue 11's calibration on every row; "server" (with wm_collision) meets random and
+    always-hold and every ball-out share but leaves hand-coded 32 % short of the real server's
+    12.6 s, "full" meets random only and leaves hand-coded 18 % short (docs/benchmarks.md,
+    Fidelity); "server" is also slower per cycle."""
 
     def __post_init__(self) -> None:
         if self.perception not in L.PERCEPTION_MODES:
