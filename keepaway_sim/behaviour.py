@@ -100,7 +100,8 @@ def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, 
         if only < 0:
             _ut_keepers_without_ball(pos, vel, body, ist, n, m, pr, ctype, carg1, carg2)
         elif ctype[only] == CMD_NONE and ist[dec + only] != 1:
-            _ut_keeper_without_ball(only, pos, vel, body, n, m, pr, ctype, carg1, carg2)
+            _ut_keeper_without_ball(only, pos, vel, body, n, m, pr, ctype, carg1, carg2,
+                                    np.full(n, -1, dtype=np.int64))
         return
     chaser = -1
     fx = pos[ball, 0]  # where the next pass will come from
@@ -136,24 +137,32 @@ def _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr):
 
 @njit(cache=True)
 def _ut_keepers_without_ball(pos, vel, body, ist, n, m, pr, ctype, carg1, carg2):
-    """_ut_keeper_without_ball for every keeper without a command yet."""
+    """_ut_keeper_without_ball for every keeper without a command yet (one world: the
+    fastest keeper's cycles to the ball are predicted once)."""
     dec = L.LAST_DEC + n
+    to_ball = np.full(n, -1, dtype=np.int64)
     for i in range(n):
         if ctype[i] == CMD_NONE and ist[dec + i] != 1:
-            _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2)
+            _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2, to_ball)
 
 
 @njit(cache=True)
-def _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2):
+def _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2, to_ball):
     """KeepawayPlayer::keeper without the ball, from the world keeper i acts on: it predicts
     which keeper reaches the ball first (itself simulated in full); if itself, it intercepts,
-    else it gets open for a pass from where the fastest will get the ball (keeperSupport)."""
+    else it gets open for a pass from where the fastest will get the ball (keeperSupport).
+    to_ball[k]: keeper k's ut_cycles_to_ball in this world if known, else -1 (filled in)."""
     ball = n + m
     fastest, _ = ut_fastest_to_ball(0, n, i, pos, vel, body, ball, pr)
     if fastest == i:
         ut_intercept(i, KEEPER_SIDE, n, pos, vel, body, ctype, carg1, carg2, ball, pr)
         return
-    c = 101 if fastest < 0 else ut_cycles_to_ball(fastest, pos, vel, body, ball, pr)
+    if fastest < 0:
+        c = 101
+    else:
+        if to_ball[fastest] < 0:
+            to_ball[fastest] = ut_cycles_to_ball(fastest, pos, vel, body, ball, pr)
+        c = to_ball[fastest]
     fx, fy = ut_ball_after(c, pos, vel, ball, pr)
     _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
 

@@ -27,6 +27,59 @@ def make_scratch(n, m):
 
 
 @njit(cache=True)
+def packed_sizes(n, m):
+    """Lengths (float64, int64) of one game's arrays packed in two buffers (unpack_world)."""
+    p = n + m
+    return (4 * (p + 1) + p + 4 * p * (p + 1) + p * p + p * (p + 1) + 2 * (p + 1) + 2 * p,
+            L.LAST_DEC + 2 * n + n + 2 * p)
+
+
+@njit(cache=True)
+def unpack_world(fw, iw, n, m):
+    """Views of one game packed in fw (float64) and iw (int64), sizes from packed_sizes: (pos,
+    vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, ist, actions, wphase, ctype), so a
+    cycle needs a kernel call with few arguments (step_packed)."""
+    p = n + m
+    a = 0
+    pos = fw[a:a + 2 * (p + 1)].reshape((p + 1, 2))
+    a += 2 * (p + 1)
+    vel = fw[a:a + 2 * (p + 1)].reshape((p + 1, 2))
+    a += 2 * (p + 1)
+    body = fw[a:a + p]
+    a += p
+    wpos = fw[a:a + 2 * p * (p + 1)].reshape((p, p + 1, 2))
+    a += 2 * p * (p + 1)
+    wvel = fw[a:a + 2 * p * (p + 1)].reshape((p, p + 1, 2))
+    a += 2 * p * (p + 1)
+    wbody = fw[a:a + p * p].reshape((p, p))
+    a += p * p
+    wconf = fw[a:a + p * (p + 1)].reshape((p, p + 1))
+    a += p * (p + 1)
+    acc = fw[a:a + 2 * (p + 1)].reshape((p + 1, 2))
+    a += 2 * (p + 1)
+    carg1 = fw[a:a + p]
+    carg2 = fw[a + p:a + 2 * p]
+    k = L.LAST_DEC + 2 * n  # layout.ist_size
+    return (pos, vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, iw[:k], iw[k:k + n],
+            iw[k + n:k + n + p], iw[k + n + p:k + n + 2 * p])
+
+
+@njit(cache=True)
+def step_packed(fw, iw, noise, off, n, m, pr):
+    """step_world on a packed game (unpack_world); returns the keepers deciding next as a bit
+    mask (bit i: keeper i) and whether the episode ended."""
+    (pos, vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, ist, actions, wphase,
+     ctype) = unpack_world(fw, iw, n, m)
+    step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2,
+               wpos, wvel, wbody, wconf, wphase)
+    mask = 0
+    for i in range(n):
+        if ist[L.LAST_DEC + n + i] == 1:
+            mask |= 1 << i
+    return mask, ist[L.DONE] == 1
+
+
+@njit(cache=True)
 def reset_game(pos, vel, body, ist, noise, off, n, m, pr, wpos, wvel, wbody, wconf, wphase):
     """Place a new episode and update the world models (noise[off : off + the reset size of
     layout.game_noise_sizes])."""

@@ -1,7 +1,8 @@
 """KeepawayGame: one game driven cycle by cycle (the per-cycle API the trainer and ROS node use).
 
-A thin shell over the kernels: the world lives in flat numpy arrays, ``step`` makes one call to
-cycle.step_world with this cycle's uniforms from the game's seeded NoiseStream. Each player's
+A thin shell over the kernels: the world lives in flat numpy arrays (views of two buffers,
+cycle.unpack_world), ``step`` makes one call to cycle.step_packed (step_world) with this cycle's
+uniforms from the game's seeded NoiseStream and nothing per player in Python. Each player's
 world model (perception.py) lives beside the truth; ``state(k)`` is built from keeper k's.
 """
 
@@ -13,10 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepaway_sim import layout as L
-from keepaway_sim.cycle import make_scratch, reset_game, step_world
+from keepaway_sim.cycle import packed_sizes, reset_game, step_packed, unpack_world
 from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params, physics_preset
-from keepaway_sim.perception import make_world_model, set_world_models
+from keepaway_sim.perception import set_world_models
 from keepaway_sim.referee import update_control
 from keepaway_sim.state_vars import state_vector
 from keepaway_sim.task import TaskConfig
@@ -34,14 +35,6 @@ class StepResult:
     """None, "ball_out" or "taken"."""
     defaulted: tuple[int, ...]
     """Due keepers that had no action and got HoldBall."""
-
-
-def new_world(task: TaskConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Zeroed world arrays (pos, vel, body, ist) for one game; ist[EPISODE] = -1 before reset."""
-    p = task.n_players
-    ist = np.zeros(L.ist_size(task.n_keepers), dtype=np.int64)
-    ist[L.EPISODE] = -1
-    return np.zeros((p + 1, 2)), np.zeros((p + 1, 2)), np.zeros(p), ist
 
 
 class KeepawayGame:
@@ -63,11 +56,18 @@ class KeepawayGame:
         self._k_cycle, self._k_reset = L.game_noise_sizes(
             n, m, L.PERCEPTION_MODES[self.behaviour.perception])
         self._stream = NoiseStream(make_rng(seed), BLOCK_CYCLES * self._k_cycle)
-        self._pos, self._vel, self._body, self._ist = new_world(self.task)
-        self._scratch = make_scratch(n, m)
-        self._wm = make_world_model(n, m)
-        self._actions = np.full(n, -1, dtype=np.int64)
+        nf, ni = packed_sizes(n, m)
+        self._fw = np.zeros(nf)
+        self._iw = np.zeros(ni, dtype=np.int64)
+        (self._pos, self._vel, self._body, wpos, wvel, wbody, wconf, _, _, _, self._ist,
+         self._actions, wphase, _) = unpack_world(self._fw, self._iw, n, m)
+        self._ist[L.EPISODE] = -1
+        self._actions[:] = -1
+        self._wm = (wpos, wvel, wbody, wconf, wphase)
+        self._views = [wpos[k] for k in range(n)]
         self._dec = L.decide_offset(n)
+        # the deciding keepers for each bit mask step_packed can return
+        self._by_mask = [[i for i in range(n) if mask >> i & 1] for mask in range(1 << n)]
         self._deciding: list[int] = []
         self.reset()
 
@@ -81,7 +81,7 @@ class KeepawayGame:
 
     def _refresh_deciding(self) -> None:
         d = self._dec
-        self._deciding = [i for i in range(self._n) if self._ist[d + i]]
+        self._deciding = self._by_mask[sum(1 << i for i in range(self._n) if self._ist[d + i])]
 
     def deciding_keepers(self) -> list[int]:
         """Keepers (ids 0..n-1) that must choose a macro action this cycle."""
@@ -96,28 +96,32 @@ class KeepawayGame:
         ist = self._ist
         if ist[L.DONE]:
             raise RuntimeError("the episode is over; call reset() to start the next one")
-        acts = self._actions
         defaulted: tuple[int, ...] = ()
-        if self._deciding:
-            acts.fill(-1)
+        if self._deciding:  # the kernel reads the actions of the deciding keepers only
+            acts = self._actions
             actions = actions or {}
             missing = []
             for k in self._deciding:
                 a = actions.get(k)
                 if a is None:
                     missing.append(k)
+                    acts[k] = -1
                     continue
                 if not (0 <= a < self._n) or int(a) != a:
                     raise ValueError(f"action for keeper {k} must be an int in 0..{self._n - 1} "
                                      f"(0 = hold, k = pass to k-th closest), got {a!r}")
                 acts[k] = int(a)
-            defaulted = tuple(missing)
-        buf, off = self._stream.take(self._k_cycle)
-        acc, ctype, c1, c2 = self._scratch
-        step_world(self._pos, self._vel, self._body, ist, acts, buf, off, self._n, self._m,
-                   self._pr, acc, ctype, c1, c2, *self._wm)
-        self._refresh_deciding()
-        done = bool(ist[L.DONE])
+            if missing:
+                defaulted = tuple(missing)
+        stream = self._stream
+        off = stream.ptr
+        if off + self._k_cycle <= stream.buf.shape[0]:
+            stream.ptr = off + self._k_cycle
+            buf = stream.buf
+        else:
+            buf, off = stream.take(self._k_cycle)
+        mask, done = step_packed(self._fw, self._iw, buf, off, self._n, self._m, self._pr)
+        self._deciding = self._by_mask[mask]
         return StepResult(int(ist[L.CYCLE]), done, L.END_REASONS[ist[L.END_REASON]], defaulted)
 
     # ---- observations ----
@@ -125,7 +129,7 @@ class KeepawayGame:
         """State vector (float64, task.n_state_vars) with ``keeper`` as K1, reference order,
         from keeper's own world model (the truth when behaviour.perception is "full")."""
         self._check_keeper(keeper)
-        return state_vector(self._wm[0][int(keeper)], int(keeper), self._n, self._m)
+        return state_vector(self._views[int(keeper)], int(keeper), self._n, self._m)
 
     def true_state(self, keeper: int) -> np.ndarray:
         """State vector with ``keeper`` as K1 from the true positions (what a referee sees)."""
