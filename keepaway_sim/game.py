@@ -19,7 +19,7 @@ from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params, physics_preset
 from keepaway_sim.perception import set_world_models
 from keepaway_sim.referee import update_control
-from keepaway_sim.state_vars import state_vector
+from keepaway_sim.state_vars import state_vector, state_vector_into
 from keepaway_sim.task import TaskConfig
 
 
@@ -35,6 +35,15 @@ class StepResult:
     """None, "ball_out" or "taken"."""
     defaulted: tuple[int, ...]
     """Due keepers that had no action and got HoldBall."""
+
+
+def _step_result(cycle: int, done: bool, end_reason: str | None,
+                 defaulted: tuple[int, ...], _new=object.__new__) -> StepResult:
+    """StepResult(cycle, done, end_reason, defaulted), equal to the dataclass's own, without
+    its frozen __init__ (four object.__setattr__ calls: a few percent of a cycle's Python)."""
+    r = _new(StepResult)
+    r.__dict__.update(cycle=cycle, done=done, end_reason=end_reason, defaulted=defaulted)
+    return r
 
 
 class KeepawayGame:
@@ -122,14 +131,17 @@ class KeepawayGame:
             buf, off = stream.take(self._k_cycle)
         mask, done = step_packed(self._fw, self._iw, buf, off, self._n, self._m, self._pr)
         self._deciding = self._by_mask[mask]
-        return StepResult(int(ist[L.CYCLE]), done, L.END_REASONS[ist[L.END_REASON]], defaulted)
+        return _step_result(int(ist[L.CYCLE]), done, L.END_REASONS[ist[L.END_REASON]],
+                            defaulted)
 
     # ---- observations ----
     def state(self, keeper: int) -> np.ndarray:
         """State vector (float64, task.n_state_vars) with ``keeper`` as K1, reference order,
         from keeper's own world model (the truth when behaviour.perception is "full")."""
         self._check_keeper(keeper)
-        return state_vector(self._views[int(keeper)], int(keeper), self._n, self._m)
+        out = np.empty(self.task.n_state_vars)
+        state_vector_into(self._views[int(keeper)], int(keeper), self._n, self._m, out)
+        return out
 
     def true_state(self, keeper: int) -> np.ndarray:
         """State vector with ``keeper`` as K1 from the true positions (what a referee sees)."""
