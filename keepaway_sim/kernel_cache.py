@@ -126,7 +126,8 @@ def warm() -> None:
         behaviour = KeepawayParams(perception=perception)
         game = KeepawayGame(behaviour=behaviour)
         for _ in range(20):
-            game.step()
+            if game.step().done:  # an episode can end within 20 cycles
+                game.reset()
         for parallel in (False, True):
             BatchedGames(n_games=2, behaviour=behaviour, parallel=parallel).run("hand_coded", 20)
 
