@@ -877,6 +877,21 @@ def ut_max_travel(r, speed, dr, w, pr):
 
 
 @njit(cache=True)
+def _rolled_out(t, x0, y0, x1, y1, x2, y2, x3, y3, x4, y4):
+    """The position rolled out t cycles without commands, from the roll-outs 0..4 (the same
+    for every t >= 4)."""
+    if t == 0:
+        return x0, y0
+    if t == 1:
+        return x1, y1
+    if t == 2:
+        return x2, y2
+    if t == 3:
+        return x3, y3
+    return x4, y4
+
+
+@njit(cache=True)
 def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr):
     """intercept(false): interceptClose, then predictCommandToInterceptBall: move to the first
     ball position player i can reach, its moves simulated cycle by cycle
@@ -904,16 +919,7 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
     by = 0.0
     while t <= limit and t <= first + INTERCEPT_EXTRA and ut_in_field(bx, by):
         bx, by = ut_ball_after(t, pos, vel, ball, pr)
-        if t == 0:
-            qx, qy = pos[i, 0], pos[i, 1]
-        elif t == 1:
-            qx, qy = rx1, ry1
-        elif t == 2:
-            qx, qy = rx2, ry2
-        elif t == 3:
-            qx, qy = rx3, ry3
-        else:
-            qx, qy = rx4, ry4
+        qx, qy = _rolled_out(t, pos[i, 0], pos[i, 1], rx1, ry1, rx2, ry2, rx3, ry3, rx4, ry4)
         if (math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) / smax > t + kick
                 or not ut_in_field(bx, by)):
             t += 1
@@ -950,16 +956,7 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
             carg2[i] = 0.0
             return first
     bx, by = ut_ball_after(first, pos, vel, ball, pr)
-    if first == 0:
-        qx, qy = pos[i, 0], pos[i, 1]
-    elif first == 1:
-        qx, qy = rx1, ry1
-    elif first == 2:
-        qx, qy = rx2, ry2
-    elif first == 3:
-        qx, qy = rx3, ry3
-    else:
-        qx, qy = rx4, ry4
+    qx, qy = _rolled_out(first, pos[i, 0], pos[i, 1], rx1, ry1, rx2, ry2, rx3, ry3, rx4, ry4)
     if math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) < INTERCEPT_STAY:
         # CMD_ILLEGAL -> intercept() turns to the (own frame's) angle 0
         a0 = 0.0 if side > 0.0 else math.pi
