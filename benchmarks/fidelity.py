@@ -1,6 +1,7 @@
 """Fidelity: this simulator beside the real soccer server (issue 11's calibration numbers).
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
+                                   [--ut-takers] [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
@@ -93,6 +94,8 @@ ABLATIONS = [
            keepaway={"perception": "full"}),
     Switch("world models: collision detection", "a collision goes unnoticed until the next see",
            keepaway={"wm_collision": False}),
+    Switch("world models: localisation from flags", "the true own position at each see",
+           keepaway={"wm_localisation": False}),
     Switch("UT pass (kickTo)", "simplified pass kick", keepaway={"ut_pass": False}),
     Switch("UT holdBall", "simplified hold", keepaway={"ut_hold": False}),
     Switch("UT moveToPos (7 deg, negative dashes)", "simplified movement",
@@ -240,6 +243,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--perception", choices=list(L.PERCEPTION_MODES),
                    default=KeepawayParams().perception,
                    help="players' world models in every row (default %(default)s)")
+    p.add_argument("--ut-takers", action="store_true",
+                   help="every row with KeepawayParams.taker_rush_held_ball False (the UT "
+                        "takers intercept a held ball; can freeze a game under server19)")
     p.add_argument("--no-v9", action="store_true", help="skip the v9 table")
     p.add_argument("--no-ablation", action="store_true")
     p.add_argument("--write", metavar="MARKDOWN", help="replace the fidelity section there")
@@ -248,6 +254,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"fidelity: error: --episodes must be >= 2, got {args.episodes}", file=sys.stderr)
         return 2
     BASE["perception"] = args.perception
+    if args.ut_takers:
+        BASE["taker_rush_held_ball"] = False
     t0 = time.perf_counter()
     out = []
     s19, full = server19_table(args.episodes, args.seed)
@@ -266,7 +274,7 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t0
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed} "
-            f"--perception {args.perception}` "
+            f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
             f"within {100 * MEAN_TOL:.0f} %, ball-out share within {OUT_TOL_PP:.0f} pp.")

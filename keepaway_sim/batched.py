@@ -16,8 +16,9 @@ from numba import njit, prange
 
 from keepaway_sim import layout as L
 from keepaway_sim.cycle import make_scratch, reset_game, step_world
-from keepaway_sim.noise import BLOCK_CYCLES, make_rng
+from keepaway_sim.noise import BLOCK_CYCLES, localisation_states, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params
+from keepaway_sim.perception import LOC_RNG, LOC_SIZE
 from keepaway_sim.policies import KERNEL_IDS, check_policy_name, kernel_action
 from keepaway_sim.state_vars import state_vectors_batch
 from keepaway_sim.task import TaskConfig
@@ -25,16 +26,16 @@ from keepaway_sim.task import TaskConfig
 
 @njit(cache=True)
 def _reset_batch(pos, vel, body, ist, noise, ptr, n, m, pr, kr, wpos, wvel, wbody, wconf,
-                 wphase):
+                 wphase, wloc):
     for b in range(pos.shape[0]):
         reset_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr, wpos[b],
-                   wvel[b], wbody[b], wconf[b], wphase[b])
+                   wvel[b], wbody[b], wconf[b], wphase[b], wloc[b])
         ptr[b] += kr
 
 
 @njit(cache=True)
 def play_game(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, n_cycles, kc, kr, out_len,
-              out_reason, n_out, wpos, wvel, wbody, wconf, wphase):
+              out_reason, n_out, wpos, wvel, wbody, wconf, wphase, wloc):
     """Play up to n_cycles cycles of one game under a kernel policy, resetting when it ends.
 
     Ended episodes go to out_len/out_reason[n_out...] while room is left. Stops early when the
@@ -54,7 +55,7 @@ def play_game(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, n_cycles, kc
             else:
                 actions[i] = -1
         step_world(pos, vel, body, ist, actions, noise, ptr, n, m, pr, acc, ctype, c1, c2, wpos,
-                   wvel, wbody, wconf, wphase)
+                   wvel, wbody, wconf, wphase, wloc)
         ptr += kc
         if ist[L.DONE] == 1:
             if n_out < out_len.shape[0]:
@@ -62,31 +63,31 @@ def play_game(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, n_cycles, kc
                 out_reason[n_out] = ist[L.END_REASON]
             n_out += 1
             reset_game(pos, vel, body, ist, noise, ptr, n, m, pr, wpos, wvel, wbody, wconf,
-                       wphase)
+                       wphase, wloc)
             ptr += kr
     return n_cycles, n_out, ptr
 
 
 @njit(cache=True)
 def run_policy_serial(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, left, kc, kr,
-                      out_len, out_reason, n_out, wpos, wvel, wbody, wconf, wphase):
+                      out_len, out_reason, n_out, wpos, wvel, wbody, wconf, wphase, wloc):
     """play_game for every game in turn; left[b] (cycles still to play) is decremented."""
     for b in range(pos.shape[0]):
         played, n_out[b], ptr[b] = play_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b],
                                              n, m, pr, policy_id, left[b], kc, kr, out_len[b],
                                              out_reason[b], n_out[b], wpos[b], wvel[b],
-                                             wbody[b], wconf[b], wphase[b])
+                                             wbody[b], wconf[b], wphase[b], wloc[b])
         left[b] -= played
 
 
 @njit(cache=True, parallel=True)
 def run_policy_parallel(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, left, kc, kr,
-                        out_len, out_reason, n_out, wpos, wvel, wbody, wconf, wphase):
+                        out_len, out_reason, n_out, wpos, wvel, wbody, wconf, wphase, wloc):
     """run_policy_serial with the games spread over numba's threads (results are identical)."""
     for b in prange(pos.shape[0]):
         played, nb, pb = play_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr,
                                    policy_id, left[b], kc, kr, out_len[b], out_reason[b],
-                                   n_out[b], wpos[b], wvel[b], wbody[b], wconf[b], wphase[b])
+                                   n_out[b], wpos[b], wvel[b], wbody[b], wconf[b], wphase[b], wloc[b])
         n_out[b] = nb
         ptr[b] = pb
         left[b] -= played
@@ -94,12 +95,12 @@ def run_policy_parallel(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, le
 
 @njit(cache=True)
 def step_batch(pos, vel, body, ist, noise, ptr, actions, n, m, pr, kc, kr, done, reason, length,
-               final_reward, wpos, wvel, wbody, wconf, wphase):
+               final_reward, wpos, wvel, wbody, wconf, wphase, wloc):
     """One cycle of every game with the given actions (B, n); ended games are reset."""
     acc, ctype, c1, c2 = make_scratch(n, m)
     for b in range(pos.shape[0]):
         step_world(pos[b], vel[b], body[b], ist[b], actions[b], noise[b], ptr[b], n, m, pr, acc,
-                   ctype, c1, c2, wpos[b], wvel[b], wbody[b], wconf[b], wphase[b])
+                   ctype, c1, c2, wpos[b], wvel[b], wbody[b], wconf[b], wphase[b], wloc[b])
         ptr[b] += kc
         done[b] = ist[b, L.DONE]
         reason[b] = ist[b, L.END_REASON]
@@ -109,7 +110,7 @@ def step_batch(pos, vel, body, ist, noise, ptr, actions, n, m, pr, kc, kr, done,
             final_reward[b, i] = ist[b, L.CYCLE] - last if last >= 0 else 0
         if done[b] == 1:
             reset_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr, wpos[b],
-                       wvel[b], wbody[b], wconf[b], wphase[b])
+                       wvel[b], wbody[b], wconf[b], wphase[b], wloc[b])
             ptr[b] += kr
 
 
@@ -191,8 +192,11 @@ class BatchedGames:
         self._wbody = np.zeros((self.n_games, p, p))
         self._wconf = np.zeros((self.n_games, p, p + 1))
         self._wphase = np.zeros((self.n_games, p), dtype=np.int64)
+        self._wloc = np.zeros((self.n_games, p, LOC_SIZE))
+        for b in range(self.n_games):
+            self._wloc[b, :, LOC_RNG] = localisation_states(game_seed(seed, b), p)
         _reset_batch(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, n, m,
-                     self._pr, self._kr, *self._wm)
+                     self._pr, self._kr, *self._wm, self._wloc)
 
     def _refill(self) -> None:
         """Shift each low buffer's unread numbers to the front and top it up from its generator."""
@@ -262,7 +266,7 @@ class BatchedGames:
         final = np.zeros((b, n), dtype=np.int64)
         step_batch(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, acts,
                    n, self._m, self._pr, self._kc, self._kr, done, reason, length, final,
-                   *self._wm)
+                   *self._wm, self._wloc)
         return BatchStep(done.astype(bool), reason, length, final, defaulted)
 
     def run(self, policy: str, n_cycles: int, max_records: int | None = None) -> EpisodeRecords:
@@ -286,7 +290,7 @@ class BatchedGames:
             self._refill()
             kernel(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, self._n,
                    self._m, self._pr, policy_id, left, self._kc, self._kr, out_len, out_reason,
-                   n_out, *self._wm)
+                   n_out, *self._wm, self._wloc)
         kept = np.minimum(n_out, cap)
         mask = np.arange(cap)[None, :] < kept[:, None]
         games = np.broadcast_to(np.arange(b)[:, None], (b, cap))

@@ -14,7 +14,7 @@ from numba import njit
 
 from keepaway_sim import layout as L
 from keepaway_sim.behaviour import keeper_commands, taker_commands
-from keepaway_sim.perception import perceive, perceive_late, perceive_reset
+from keepaway_sim.perception import LOC_SIZE, perceive, perceive_late, perceive_reset
 from keepaway_sim.physics import apply_commands, move_all, resolve_collisions
 from keepaway_sim.referee import referee_check, reset_world, update_control
 
@@ -30,15 +30,15 @@ def make_scratch(n, m):
 def packed_sizes(n, m):
     """Lengths (float64, int64) of one game's arrays packed in two buffers (unpack_world)."""
     p = n + m
-    return (4 * (p + 1) + p + 4 * p * (p + 1) + p * p + p * (p + 1) + 2 * (p + 1) + 2 * p,
-            L.LAST_DEC + 2 * n + n + 2 * p)
+    return (4 * (p + 1) + p + 4 * p * (p + 1) + p * p + p * (p + 1) + 2 * (p + 1) + 2 * p
+            + p * LOC_SIZE, L.LAST_DEC + 2 * n + n + 2 * p)
 
 
 @njit(cache=True)
 def unpack_world(fw, iw, n, m):
     """Views of one game packed in fw (float64) and iw (int64), sizes from packed_sizes: (pos,
-    vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, ist, actions, wphase, ctype), so a
-    cycle needs a kernel call with few arguments (step_packed)."""
+    vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, ist, actions, wphase, ctype, wloc),
+    so a cycle needs a kernel call with few arguments (step_packed)."""
     p = n + m
     a = 0
     pos = fw[a:a + 2 * (p + 1)].reshape((p + 1, 2))
@@ -59,9 +59,11 @@ def unpack_world(fw, iw, n, m):
     a += 2 * (p + 1)
     carg1 = fw[a:a + p]
     carg2 = fw[a + p:a + 2 * p]
+    a += 2 * p
+    wloc = fw[a:a + p * LOC_SIZE].reshape((p, LOC_SIZE))
     k = L.LAST_DEC + 2 * n  # layout.ist_size
     return (pos, vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, iw[:k], iw[k:k + n],
-            iw[k + n:k + n + p], iw[k + n + p:k + n + 2 * p])
+            iw[k + n:k + n + p], iw[k + n + p:k + n + 2 * p], wloc)
 
 
 @njit(cache=True)
@@ -69,9 +71,9 @@ def step_packed(fw, iw, noise, off, n, m, pr):
     """step_world on a packed game (unpack_world); returns the keepers deciding next as a bit
     mask (bit i: keeper i) and whether the episode ended."""
     (pos, vel, body, wpos, wvel, wbody, wconf, acc, carg1, carg2, ist, actions, wphase,
-     ctype) = unpack_world(fw, iw, n, m)
+     ctype, wloc) = unpack_world(fw, iw, n, m)
     step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2,
-               wpos, wvel, wbody, wconf, wphase)
+               wpos, wvel, wbody, wconf, wphase, wloc)
     mask = 0
     for i in range(n):
         if ist[L.LAST_DEC + n + i] == 1:
@@ -80,17 +82,18 @@ def step_packed(fw, iw, noise, off, n, m, pr):
 
 
 @njit(cache=True)
-def reset_game(pos, vel, body, ist, noise, off, n, m, pr, wpos, wvel, wbody, wconf, wphase):
+def reset_game(pos, vel, body, ist, noise, off, n, m, pr, wpos, wvel, wbody, wconf, wphase,
+               wloc):
     """Place a new episode and update the world models (noise[off : off + the reset size of
     layout.game_noise_sizes])."""
     reset_world(pos, vel, body, ist, noise, off, n, m, pr)
-    perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
-                   off + int(pr[L.RESET_SEE_NOISE_OFF]))
+    perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc,
+                   noise, off + int(pr[L.RESET_SEE_NOISE_OFF]))
 
 
 @njit(cache=True)
 def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2,
-               wpos, wvel, wbody, wconf, wphase):
+               wpos, wvel, wbody, wconf, wphase, wloc):
     """Advance one cycle with noise[off : off + the cycle size of layout.game_noise_sizes];
     no-op once the episode ended."""
     if ist[L.DONE] == 1:
@@ -103,7 +106,7 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, carg1, carg2)
     taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2)
     see_off = off + int(pr[L.SEE_NOISE_OFF])
-    perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
+    perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
                   see_off)
     apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr,
                    off + 2 + 3 * p + n)  # = layout.kick_noise_offset(n, m)
@@ -114,5 +117,5 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     ist[L.TOTAL_CYCLES] += 1
     referee_check(pos, ist, n, m, pr)
     update_control(pos, ist, n, m, pr)
-    perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise, see_off,
-             ctype, carg1, carg2)
+    perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
+             see_off, ctype, carg1, carg2)

@@ -15,9 +15,9 @@ import numpy as np
 
 from keepaway_sim import layout as L
 from keepaway_sim.cycle import packed_sizes, reset_game, step_packed, unpack_world
-from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, make_rng
+from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, localisation_states, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params, physics_preset
-from keepaway_sim.perception import set_world_models
+from keepaway_sim.perception import LOC_RNG, set_world_models
 from keepaway_sim.referee import update_control
 from keepaway_sim.state_vars import state_vector, state_vector_into
 from keepaway_sim.task import TaskConfig
@@ -69,7 +69,9 @@ class KeepawayGame:
         self._fw = np.zeros(nf)
         self._iw = np.zeros(ni, dtype=np.int64)
         (self._pos, self._vel, self._body, wpos, wvel, wbody, wconf, _, _, _, self._ist,
-         self._actions, wphase, _) = unpack_world(self._fw, self._iw, n, m)
+         self._actions, wphase, _, wloc) = unpack_world(self._fw, self._iw, n, m)
+        wloc[:, LOC_RNG] = localisation_states(seed, n + m)
+        self._wloc = wloc  # the localisation particles (not part of the world model's view)
         self._ist[L.EPISODE] = -1
         self._actions[:] = -1
         self._wm = (wpos, wvel, wbody, wconf, wphase)
@@ -85,7 +87,7 @@ class KeepawayGame:
         """Start the next episode (placement from this game's seeded stream)."""
         buf, off = self._stream.take(self._k_reset)
         reset_game(self._pos, self._vel, self._body, self._ist, buf, off, self._n, self._m,
-                   self._pr, *self._wm)
+                   self._pr, *self._wm, self._wloc)
         self._refresh_deciding()
 
     def _refresh_deciding(self) -> None:
@@ -154,7 +156,7 @@ class KeepawayGame:
         p = self.task.n_players
         if not (0 <= player < p):
             raise ValueError(f"player id must be in 0..{p - 1}, got {player!r}")
-        wpos, wvel, wbody, wconf, _ = self._wm
+        wpos, wvel, wbody, wconf = self._wm[:4]
         return {"pos": wpos[player].copy(), "vel": wvel[player].copy(),
                 "body": wbody[player].copy(), "conf": wconf[player].copy()}
 
@@ -244,5 +246,5 @@ class KeepawayGame:
         ist[L.END_REASON] = L.END_NONE
         update_control(self._pos, ist, self._n, self._m, self._pr)
         set_world_models(self._pos, self._vel, self._body, ist, self._n, self._m, self._pr,
-                         *self._wm[:4])
+                         *self._wm[:4], self._wloc)
         self._refresh_deciding()

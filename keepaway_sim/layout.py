@@ -3,7 +3,8 @@
 A game's world is four arrays: ``pos`` and ``vel`` (P+1, 2) with keepers 0..n-1, takers
 n..n+m-1 and the ball last; ``body`` (P,) body angles in radians; ``ist`` (int64) below.
 Each player's world model (perception.py) is five more: ``wpos``/``wvel`` (P, P+1, 2),
-``wbody`` (P, P), ``wconf`` (P, P+1) and ``wphase`` (P,) int64; row a is player a's belief,
+``wbody`` (P, P), ``wconf`` (P, P+1) and ``wphase`` (P,) int64, and its localisation
+particles ``wloc`` (P, perception.LOC_SIZE); row a is player a's belief,
 laid out like the world, so ``wpos[a]`` can be passed wherever a skill takes ``pos``.
 Module-level ints are compile-time constants inside ``@njit`` code.
 """
@@ -73,7 +74,8 @@ SEE_NOISE_OFF = 55        # = cycle_noise_size: where a cycle's see uniforms sta
 RESET_SEE_NOISE_OFF = 56  # = reset_noise_size: where a reset's see uniforms start
 UT_INTERCEPT_CLOSE = 57
 WM_COLLISION = 58        # perception.py: UT collision detection after sense_body
-N_PARAMS = 59
+WM_LOCALISATION = 59     # perception.py: UT particle-filter localisation from the flags
+N_PARAMS = 60
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

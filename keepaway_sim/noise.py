@@ -25,6 +25,21 @@ def make_rng(seed: int | Sequence[int]) -> np.random.Generator:
                          ) from exc
 
 
+LOCALISATION_STREAM = 1
+"""SeedSequence spawn key of the localisation stream (KeepawayParams.wm_localisation)."""
+
+
+def localisation_states(seed: int | Sequence[int], n_players: int) -> np.ndarray:
+    """Initial drand48 states (ints < 2**48, as float64) of a game's players' localisation:
+    a stream of its own (the game seed's SeedSequence child LOCALISATION_STREAM), so the
+    particle filter's draws, however many a see needs, shift no other uniform of the game."""
+    make_rng(seed)  # the same validation as the game's stream
+    entropy = int(seed) if isinstance(seed, (int, np.integer)) else [int(s) for s in seed]
+    words = np.random.SeedSequence(entropy, spawn_key=(LOCALISATION_STREAM,)).generate_state(
+        n_players, np.uint64)
+    return (words & np.uint64((1 << 48) - 1)).astype(np.float64)
+
+
 class NoiseStream:
     """Uniforms buffer with a read pointer; ``take(k)`` returns (buffer, offset) for k numbers."""
 

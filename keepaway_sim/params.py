@@ -209,6 +209,16 @@ class KeepawayParams:
     from the agent and its velocity multiplied by -0.1 (as the server does on a collision), and
     the agent's own position is the command's prediction. False: the collision goes unnoticed
     until the next see (the ball believed still rolling at pass speed through the receiver)."""
+    wm_localisation: bool = True
+    """World models (perception "server") place the agent itself as the UT players do
+    (WorldModel::calculateStateAgent): a particle filter of 100 positions over the 55 flags'
+    quantised distances (quantize_step_l) and directions, moved by the sensed velocity,
+    re-drawn around the closest flag when no particle fits, resampled at random (drand48, each
+    player's own stream seeded from the game's seed) every see; the position is the particles'
+    mean and the neck angle the flags' mean direction from it, so the belief jitters by
+    centimetres from see to see even when nothing moves. False: the true position at each see
+    and the true neck angle to a degree. No effect under "exact" (nothing quantised to
+    localise from) or "full"."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

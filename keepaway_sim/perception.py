@@ -34,10 +34,13 @@ Sources (read through the project's search tool):
 - The Keepaway start script (tjpalmer/keepaway keepaway.sh, unrestricted_vision=1) runs the
   server with visible_angle 360, so VisualSenderPlayer's view cone (|direction| < visible
   angle / 2) holds every object: there is no view cone or neck to model here.
-Not modelled: the agent localises itself from flags with a particle filter; here its position
-at a see is the true one and its neck angle the true one rounded to a degree (the error the
-furthest line's direction leaves). ``perception = "exact"`` keeps the timing and prediction but
-passes values unquantised; ``"full"`` gives every player the truth every cycle.
+- The agent's own position and neck angle at a see (KeepawayParams.wm_localisation, on):
+  WorldModel::calculateStateAgent's particle filter over the 55 flags (the section "the agent's
+  own position from the flags" below; the particles in ``wloc``, their drand48 draws from each
+  player's own seeded stream, noise.localisation_states). Off: the true position, the neck
+  angle the true one rounded to a degree (the error the furthest line's direction leaves).
+``perception = "exact"`` keeps the timing and prediction but passes values unquantised (and the
+true own position); ``"full"`` gives every player the truth every cycle.
 """
 
 from __future__ import annotations
@@ -78,10 +81,11 @@ N_PHASES = 4                 # visual ticks per see at normal width, high qualit
 
 @njit(cache=True)
 def make_world_model(n, m):
-    """Zeroed world-model arrays (wpos, wvel, wbody, wconf, wphase) for one game."""
+    """Zeroed world-model arrays (wpos, wvel, wbody, wconf, wphase, wloc) for one game (wloc's
+    drand48 states zero: see noise.localisation_states for a game's seeded ones)."""
     p = n + m
     return (np.zeros((p, p + 1, 2)), np.zeros((p, p + 1, 2)), np.zeros((p, p)),
-            np.zeros((p, p + 1)), np.zeros(p, dtype=np.int64))
+            np.zeros((p, p + 1)), np.zeros(p, dtype=np.int64), np.zeros((p, LOC_SIZE)))
 
 
 @njit(cache=True)
@@ -244,8 +248,8 @@ def sensed_collision(a, n, m, pr, wp, wv, wconf_a, ctype, carg1, b_cmd, svx, svy
 
 
 @njit(cache=True)
-def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1, carg2,
-                 predict_players, exact):
+def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ctype, carg1,
+                 carg2, predict_players, exact):
     """updateAfterSenseMessage of agent a: own state from sense_body, the ball and (if asked)
     the other players predicted one cycle (module docstring)."""
     p = n + m
@@ -307,6 +311,10 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, c
         wp[a, 1] += svy / pr[L.PLAYER_DECAY]
     wv[a, 0] = svx
     wv[a, 1] = svy
+    if not exact and pr[L.WM_LOCALISATION] > 0.0:
+        # updateParticlesAgent(vel, true): the sensed velocity itself (UT adds vel after
+        # predictStateAfterDash decayed it; the next see replaces it by velocity / decay)
+        move_particles(wloc[a], svx, svy, True)
     # other players
     own_first = 0 if a < n else n
     own_count = n if a < n else m
@@ -388,19 +396,275 @@ def _far(qd, far_length, too_far_length):
     return (qd - far_length) / (too_far_length - far_length)
 
 
+# ---- the agent's own position from the flags (UT WorldModel::calculateStateAgent) ----
+# Sources: tjpalmer/keepaway player/WorldModelUpdate.cc (calculateStateAgent, initParticlesAgent,
+# checkParticlesAgent, updateParticlesAgent, resampleParticlesAgent, averageParticles,
+# calculateStateAgent2, calculatePosAgentWith2Flags, calculateAngleAgentWithPos,
+# getMinMaxDistQuantizeValue, updateAgentAndBallAfterSense), WorldModel.h (iNrParticlesAgent
+# 100), SoccerTypes.cc getGlobalPositionFlag (the 55 flags and goals below); rcssserver
+# visualsenderplayer.cpp (sendHighFlag: every landmark in the view cone, distance
+# Quantize(exp(Quantize(log(d + EPS), quantize_step_l)), 0.1), direction rint to degrees;
+# sendLine: inside the pitch one line, the first of l, r, t, b the face ray meets, direction
+# rint to degrees from its normal, whose global angle is a multiple of 90 degrees, so the
+# UT's neck estimate from the furthest line is the true neck angle rounded to a degree).
+N_PARTICLES = 100                  # WorldModel.h iNrParticlesAgent
+LOC_PREV = 2 * N_PARTICLES         # wloc row: particle i at [2i], [2i+1]; then prev_vel x, y
+LOC_RNG = LOC_PREV + 2             # the agent's drand48 state (an int < 2**48, exact in float64)
+LOC_SIZE = LOC_RNG + 1
+QUANTIZE_STEP_L = 0.01             # server quantize_step_l (landmarks)
+LOC_ANG_TOL = 1.0                  # checkParticlesAgent: 0.5 deg neck + 0.5 deg flag direction
+TAN_LOC_ANG_TOL = math.tan(LOC_ANG_TOL * math.pi / 180.0)
+DRAND48_A = 0x5DEECE66D            # drand48: X' = (A X + C) mod 2**48, value X / 2**48
+DRAND48_C = 0xB
+MASK48 = (1 << 48) - 1
+TWO48 = float(1 << 48)
+_HL = 52.5                         # half pitch length, half width, margin, penalty area, goal
+_HW = 34.0
+_MG = 5.0
+_PX = _HL - 16.5
+_PY = 40.32 / 2.0
+_GY = 14.02 / 2.0
+FLAGS = np.array(
+    [(-_HL, 0.0), (_HL, 0.0)]                                              # g l, g r
+    + [(0.0, 0.0), (0.0, -_HW), (0.0, _HW)]                                # f c, f c t, f c b
+    + [(-_HL, -_HW), (-_HL, _HW), (_HL, -_HW), (_HL, _HW)]                 # corners
+    + [(-_PX, -_PY), (-_PX, 0.0), (-_PX, _PY), (_PX, -_PY), (_PX, 0.0), (_PX, _PY)]
+    + [(-_HL, -_GY), (-_HL, _GY), (_HL, -_GY), (_HL, _GY)]                 # f g l/r t/b
+    + [(float(x), -_HW - _MG) for x in range(-50, 51, 10)]                 # f t l 50 .. f t r 50
+    + [(float(x), _HW + _MG) for x in range(-50, 51, 10)]                  # f b ...
+    + [(-_HL - _MG, float(y)) for y in (-30, -20, -10, 0, 10, 20, 30)]     # f l t 30 .. f l b 30
+    + [(_HL + _MG, float(y)) for y in (-30, -20, -10, 0, 10, 20, 30)])     # f r ...
+N_FLAGS = FLAGS.shape[0]           # 55 (UvA MAX_FLAGS)
+
+
 @njit(cache=True)
-def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off, exact):
+def drand48(wl):
+    """The next drand48 value of agent wl's own stream (state in wl[LOC_RNG])."""
+    s = np.uint64(wl[LOC_RNG])
+    s = (np.uint64(DRAND48_A) * s + np.uint64(DRAND48_C)) & np.uint64(MASK48)
+    wl[LOC_RNG] = float(s)
+    return float(s) / TWO48
+
+
+@njit(cache=True)
+def init_particles_at(wl, x, y):
+    """initParticlesAgent(pos): every particle at (x, y) (the agent knows where it is)."""
+    for i in range(N_PARTICLES):
+        wl[2 * i] = x
+        wl[2 * i + 1] = y
+    wl[LOC_PREV] = 0.0
+    wl[LOC_PREV + 1] = 0.0
+
+
+@njit(cache=True)
+def move_particles(wl, vx, vy, after_sense):
+    """updateParticlesAgent: add (vx, vy) to every particle; after a see (after_sense False)
+    first take back what the last call added."""
+    px = 0.0 if after_sense else wl[LOC_PREV]
+    py = 0.0 if after_sense else wl[LOC_PREV + 1]
+    for i in range(N_PARTICLES):
+        wl[2 * i] += vx - px
+        wl[2 * i + 1] += vy - py
+    wl[LOC_PREV] = vx
+    wl[LOC_PREV + 1] = vy
+
+
+@njit(cache=True)
+def _inv_q_min(v, q):
+    return max(1.0e-10, (np.rint(v / q) - 0.5) * q)
+
+
+@njit(cache=True)
+def _inv_q_max(v, q):
+    return (np.rint(v / q) + 0.5) * q
+
+
+@njit(cache=True)
+def minmax_dist(qd, x1):
+    """getMinMaxDistQuantizeValue(qd, x1, 0.1): the true distances the server sends as qd."""
+    o = qd - 1.0e-10
+    lo = 0.0 if o < 0.0 else math.exp(_inv_q_min(math.log(_inv_q_min(o, DIST_ROUND)), x1))
+    o += 2.0e-10
+    hi = math.exp(_inv_q_max(math.log(_inv_q_max(o, DIST_ROUND)), x1))
+    return lo, hi
+
+
+@njit(cache=True)
+def check_particles(wl, count, fqd, fux, fuy, flo, fhi):
+    """checkParticlesAgent: keep (in order, at the front) the first count particles within
+    every flag's distance range and 1 degree of its perceived global direction (fux, fuy);
+    returns how many are left."""
+    tol = TAN_LOC_ANG_TOL
+    for f in range(N_FLAGS):
+        lo2 = flo[f] * flo[f]
+        hi2 = fhi[f] * fhi[f]
+        fx = FLAGS[f, 0]
+        fy = FLAGS[f, 1]
+        ux = fux[f]
+        uy = fuy[f]
+        k = 0
+        for i in range(count):
+            px = wl[2 * i]
+            py = wl[2 * i + 1]
+            vx = fx - px
+            vy = fy - py
+            d2 = vx * vx + vy * vy
+            if d2 > lo2 and d2 < hi2:
+                c = vx * ux + vy * uy          # |angle to u| <= 1 deg: c > 0, |cross| <= tan c
+                s = vy * ux - vx * uy
+                if c > 0.0 and abs(s) <= tol * c:
+                    wl[2 * k] = px
+                    wl[2 * k + 1] = py
+                    k += 1
+        count = k
+        if count == 0:
+            break
+    return count
+
+
+@njit(cache=True)
+def angle_with_pos(x, y, fdeg):
+    """calculateAngleAgentWithPos: the mean (by cos, sin) over the flags of the direction from
+    (x, y) to the flag minus its perceived relative direction (radians)."""
+    cx = 0.0
+    sx = 0.0
+    for f in range(N_FLAGS):
+        a = math.atan2(FLAGS[f, 1] - y, FLAGS[f, 0] - x) - fdeg[f] * DEG
+        cx += math.cos(a)
+        sx += math.sin(a)
+    return math.atan2(sx / N_FLAGS, cx / N_FLAGS)
+
+
+@njit(cache=True)
+def _pos_with_2_flags(f1, f2, fqd, fdeg):
+    """calculatePosAgentWith2Flags: (found, x, y) the circles' intersection whose directions
+    to the two flags agree best with the perceived ones."""
+    ax = FLAGS[f1, 0]
+    ay = FLAGS[f1, 1]
+    bx = FLAGS[f2, 0]
+    by = FLAGS[f2, 1]
+    ra = fqd[f1]
+    rb = fqd[f2]
+    dx = bx - ax
+    dy = by - ay
+    d = math.sqrt(dx * dx + dy * dy)
+    if d == 0.0 or d > ra + rb or d < abs(ra - rb):
+        return False, 0.0, 0.0
+    a = (ra * ra - rb * rb + d * d) / (2.0 * d)
+    h = math.sqrt(max(0.0, ra * ra - a * a))
+    mx = ax + a * dx / d
+    my = ay + a * dy / d
+    x1 = mx + h * dy / d
+    y1 = my - h * dx / d
+    if h == 0.0:
+        return True, x1, y1
+    x2 = mx - h * dy / d
+    y2 = my + h * dx / d
+    aa = fdeg[f1] * DEG
+    ab = fdeg[f2] * DEG
+    e1 = abs(norm_angle((math.atan2(ay - y1, ax - x1) - aa) - (math.atan2(by - y1, bx - x1) - ab)))
+    e2 = abs(norm_angle((math.atan2(ay - y2, ax - x2) - aa) - (math.atan2(by - y2, bx - x2) - ab)))
+    if e1 < e2:
+        return True, x1, y1
+    return True, x2, y2
+
+
+@njit(cache=True)
+def pos_from_flag_pairs(fqd, fdeg, flo, fhi):
+    """calculateStateAgent2's position: the pairwise intersections averaged with weights from
+    the uniform variances of the two distance ranges (a running Kalman-style update)."""
+    x = 0.0
+    y = 0.0
+    total = -1.0
+    for f1 in range(N_FLAGS):
+        for f2 in range(f1 + 1, N_FLAGS):
+            ok, px, py = _pos_with_2_flags(f1, f2, fqd, fdeg)
+            if not ok:
+                continue
+            var = ((fhi[f1] - flo[f1]) ** 2 + (fhi[f2] - flo[f2]) ** 2) / 12.0
+            if total < 0.0:
+                total = var
+                x = px
+                y = py
+            else:
+                k = total / (var + total)
+                x += k * (px - x)
+                y += k * (py - y)
+                total -= k * total
+    return x, y
+
+
+@njit(cache=True)
+def localise(wl, x0, y0, face, neck_deg, svx, svy, pr):
+    """calculateStateAgent after a see of an agent truly at (x0, y0) facing `face`, its neck
+    estimated from the line as neck_deg and its sensed velocity (svx, svy) made global with it:
+    the particles moved by the velocity / player_decay, filtered by the 55 flags (re-drawn
+    around the closest flag if none is left, else every particle at calculateStateAgent2's
+    position), their mean, resampled; returns (x, y, neck angle from the flags at that mean)."""
+    fqd = np.empty(N_FLAGS)
+    fdeg = np.empty(N_FLAGS)
+    fux = np.empty(N_FLAGS)
+    fuy = np.empty(N_FLAGS)
+    flo = np.empty(N_FLAGS)
+    fhi = np.empty(N_FLAGS)
+    closest = 0
+    for f in range(N_FLAGS):
+        rx = FLAGS[f, 0] - x0
+        ry = FLAGS[f, 1] - y0
+        fqd[f] = quant_dist(math.sqrt(rx * rx + ry * ry), QUANTIZE_STEP_L)
+        q = int(np.rint(_wrap(math.atan2(ry, rx) - face) / DEG))
+        fdeg[f] = q
+        g = (q + neck_deg) % 360
+        fux[f] = COS_DEG[g]
+        fuy[f] = SIN_DEG[g]
+        flo[f], fhi[f] = minmax_dist(fqd[f], QUANTIZE_STEP_L)
+        if fqd[f] < fqd[closest]:
+            closest = f
+    move_particles(wl, svx / pr[L.PLAYER_DECAY], svy / pr[L.PLAYER_DECAY], False)
+    left = check_particles(wl, N_PARTICLES, fqd, fux, fuy, flo, fhi)
+    if left == 0:  # initParticlesAgent(angGlobal) from the closest flag
+        back = (fdeg[closest] + 180.0 + neck_deg) * DEG
+        for i in range(N_PARTICLES):
+            dist = flo[closest] + drand48(wl) * (fhi[closest] - flo[closest])
+            ang = norm_angle(back + (-LOC_ANG_TOL + 2.0 * LOC_ANG_TOL * drand48(wl)) * DEG)
+            wl[2 * i] = FLAGS[closest, 0] + dist * math.cos(ang)
+            wl[2 * i + 1] = FLAGS[closest, 1] + dist * math.sin(ang)
+        left = check_particles(wl, N_PARTICLES, fqd, fux, fuy, flo, fhi)
+        if left == 0:  # calculateStateAgent2, then initParticlesAgent(pos)
+            x, y = pos_from_flag_pairs(fqd, fdeg, flo, fhi)
+            px = wl[LOC_PREV]
+            py = wl[LOC_PREV + 1]
+            init_particles_at(wl, x, y)
+            wl[LOC_PREV] = px
+            wl[LOC_PREV + 1] = py
+            return x, y, angle_with_pos(x, y, fdeg)
+    x = 0.0
+    y = 0.0
+    for i in range(left):
+        x += wl[2 * i]
+        y += wl[2 * i + 1]
+    x /= left
+    y /= left
+    for i in range(left, N_PARTICLES):  # resampleParticlesAgent
+        j = int(drand48(wl) * left)
+        wl[2 * i] = wl[2 * j]
+        wl[2 * i + 1] = wl[2 * j + 1]
+    return x, y, angle_with_pos(x, y, fdeg)
+
+
+@njit(cache=True)
+def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise, off, exact):
     """updateAfterSeeMessage of agent a for the true state (pos, vel, body): see the module
-    docstring. noise[off + a*(2P-1) ...]: its far-object uniforms (ball, then 2 per player)."""
+    docstring. noise[off + a*(2P-1) ...]: its far-object uniforms (ball, then 2 per player);
+    wloc[a]: its localisation particles (KeepawayParams.wm_localisation)."""
     p = n + m
     ball = p
     wp = wpos[a]
     wv = wvel[a]
     u0 = off + a * (2 * p - 1)
     ba = body[a]
-    # own state: position (not localised from flags here), neck angle to a degree, velocity
-    wp[a, 0] = pos[a, 0]
-    wp[a, 1] = pos[a, 1]
+    # own state: neck angle from the line (the true one to a degree), position true or
+    # localised from the flags (then the neck angle from the flags too), velocity
     if exact:
         neck = ba
         neck_deg = 0
@@ -408,6 +672,15 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off
         neck_deg = int(np.rint(_wrap(ba) / DEG))
         neck = _wrap(neck_deg * DEG)
     wbody[a, a] = neck
+    loc = not exact and pr[L.WM_LOCALISATION] > 0.0
+    if loc:
+        svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
+        wp[a, 0], wp[a, 1], neck = localise(wloc[a], pos[a, 0], pos[a, 1], ba, neck_deg, svx,
+                                            svy, pr)
+        wbody[a, a] = neck
+    else:
+        wp[a, 0] = pos[a, 0]
+        wp[a, 1] = pos[a, 1]
     cn = math.cos(neck)
     sn = math.sin(neck)
     svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
@@ -426,6 +699,9 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off
             continue
         k += 1
         rx, ry, d, qd, cq, sq, cg, sg = _look(pos, a, j, ba, neck, neck_deg, exact)
+        if loc:
+            cg = cq * cn - sq * sn
+            sg = sq * cn + cq * sn
         gx = wp[a, 0] + qd * cg
         gy = wp[a, 1] + qd * sg
         if not exact and qd > UNUM_FAR_LENGTH:
@@ -456,6 +732,8 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off
         rb = _wrap(body[j] - ba)
         if exact:
             wbody[a, j] = _wrap(neck + rb)
+        elif loc:
+            wbody[a, j] = _wrap(neck + int(np.rint(rb / DEG)) * DEG)
         else:
             wbody[a, j] = _wrap((neck_deg + int(np.rint(rb / DEG))) * DEG)
     for u in range(n_unknown):  # mapUnknownPlayers: nearest unseen member of that team
@@ -476,6 +754,9 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off
             wconf[a, target] = 1.0
     # the ball
     rx, ry, d, qd, cq, sq, cg, sg = _look(pos, a, ball, ba, neck, neck_deg, exact)
+    if loc:
+        cg = cq * cn - sq * sn
+        sg = sq * cn + cq * sn
     wp[ball, 0] = wp[a, 0] + qd * cg
     wp[ball, 1] = wp[a, 1] + qd * sg
     wconf[a, ball] = 1.0
@@ -525,8 +806,8 @@ def _decay_confidence(n, m, wconf):
 
 # ---- entry points used by cycle.py ----
 @njit(cache=True)
-def perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
-                  off):
+def perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc,
+                  noise, off):
     """Sees of the current state that reach their player after it decided (phase 1, cycle B):
     applied after the commands, before the motion."""
     mode = int(pr[L.PERCEPTION])
@@ -535,13 +816,13 @@ def perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphas
     t = ist[L.TOTAL_CYCLES]
     for a in range(n + m):
         if sees_late(wphase[a], t):
-            see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off,
-                       mode == L.PERCEPTION_EXACT)
+            see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
+                       off, mode == L.PERCEPTION_EXACT)
 
 
 @njit(cache=True)
-def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise, off,
-             ctype, carg1, carg2):
+def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
+             off, ctype, carg1, carg2):
     """The messages of a new cycle (after its motion): sense_body for everyone, then the sees
     scheduled now; noise[off ...] holds the see_noise_size far-object uniforms."""
     mode = int(pr[L.PERCEPTION])
@@ -553,20 +834,23 @@ def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, no
         _decay_confidence(n, m, wconf)
         for a in range(n + m):
             see = sees_now(wphase[a], t)
-            sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1,
-                         carg2, not see, exact)
+            sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ctype,
+                         carg1, carg2, not see, exact)
             if see:
-                see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, noise, off,
-                           exact)
+                see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
+                           off, exact)
     mark_deciders(ist, wpos, n, m, pr)
 
 
 @njit(cache=True)
-def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise,
-                   off):
-    """World models for an episode's first state. The first episode starts from the truth and
-    draws each player's see phase (noise[off + see_noise_size ...]); later resets are a new
-    cycle of messages without commands: players not seeing now keep their stale beliefs."""
+def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc,
+                   noise, off):
+    """World models for an episode's first state. The first episode starts from the truth
+    (every localisation particle at the true position: the UT player moved there before the
+    kick-off, initParticlesAgent(pos)) and draws each player's see phase (noise[off +
+    see_noise_size ...]); later resets are a new cycle of messages without commands: players
+    not seeing now keep their stale beliefs (the server moved them: their particles are lost
+    at the next see and re-drawn from the flags)."""
     mode = int(pr[L.PERCEPTION])
     p = n + m
     if mode == L.PERCEPTION_FULL or ist[L.EPISODE] == 0:
@@ -575,16 +859,20 @@ def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wpha
             base = off + p * (2 * p - 1)
             for a in range(p):
                 wphase[a] = min(int(noise[base + a] * N_PHASES), N_PHASES - 1)
+                init_particles_at(wloc[a], pos[a, 0], pos[a, 1])
         mark_deciders(ist, wpos, n, m, pr)
         return
     no_cmd = np.zeros(p, dtype=np.int64)
     zero = np.zeros(p)
-    perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, noise, off,
+    perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise, off,
              no_cmd, zero, zero)
 
 
 @njit(cache=True)
-def set_world_models(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf):
-    """After placing a scene by hand (KeepawayGame.set_world): every player has just seen it."""
+def set_world_models(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wloc):
+    """After placing a scene by hand (KeepawayGame.set_world): every player has just seen it
+    (and knows where it is: its localisation particles at its true position)."""
     copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf)
+    for a in range(n + m):
+        init_particles_at(wloc[a], pos[a, 0], pos[a, 1])
     mark_deciders(ist, wpos, n, m, pr)

@@ -109,8 +109,10 @@ def test_server_world_models_err_within_the_quantisation():
             wm = game.world_model(a)
             d = np.hypot(*(pos - pos[a]).T)
             err = np.hypot(*(wm["pos"] - pos).T)
-            # distance: exp(+-0.05) and +-0.05 m; direction: +-0.5 deg, neck +-0.5 deg
-            bound = 0.052 * d + 0.05 + d * 1.0 * DEG + 1e-6
+            # distance: exp(+-0.05) and +-0.05 m; direction: +-0.5 deg, neck +-0.5 deg; plus the
+            # agent's own position error (localised from the flags: placed from its estimate)
+            bound = 0.052 * d + 0.05 + d * 1.0 * DEG + 1e-6 + err[a]
+            bound[a] = 0.2  # its own: the test of the localisation below
             worst = max(worst, float(np.max(err - bound)))
             any_error = max(any_error, float(err.max()))
     assert worst <= 0.0
@@ -255,7 +257,7 @@ def _collision_scene(true_vel_x, wm_collision=True, mate_at=10.0):
     pr = pack_params(task, keepaway=KeepawayParams(perception="exact", wm_collision=wm_collision))
     n, m = 3, 2
     p = n + m
-    wpos, wvel, wbody, wconf, _ = make_world_model(n, m)
+    wpos, wvel, wbody, wconf, _, wloc = make_world_model(n, m)
     others = [(mate_at, 0.0), (-10.0, 10.0), (10.0, 10.0), (-10.0, -10.0)]
     for j, xy in enumerate(others, start=1):
         wpos[0, j] = xy
@@ -271,7 +273,7 @@ def _collision_scene(true_vel_x, wm_collision=True, mate_at=10.0):
     ctype[0] = 1  # CMD_DASH
     carg1 = np.zeros(p)
     carg1[0] = 100.0
-    sense_update(0, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, ctype, carg1,
+    sense_update(0, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ctype, carg1,
                  np.zeros(p), False, True)
     return wpos[0], wvel[0]
 
@@ -304,3 +306,114 @@ def test_world_model_collision_needs_a_reversed_slow_agent_and_the_ball_closest(
     assert wp[0] == pytest.approx((1.1, 0.0))
     assert wp[5] == pytest.approx((1.0, 0.0))
     assert wv[5] == pytest.approx((-0.94, 0.0))
+
+
+# ---- the agent's own position from the flags (KeepawayParams.wm_localisation) ----
+def _loc_pr():
+    from keepaway_sim.params import pack_params
+
+    return pack_params(TaskConfig(3, 2, 20.0, "server19"), keepaway=SERVER)
+
+
+def _loc_row(state=12345.0):
+    from keepaway_sim import perception as P
+
+    wl = np.zeros(P.LOC_SIZE)
+    wl[P.LOC_RNG] = state
+    return wl
+
+
+def test_drand48_is_the_c_librarys_generator():
+    # X' = (0x5DEECE66D X + 0xB) mod 2**48, value X' / 2**48, by hand from X = 0:
+    # 11, then 25214903917 * 11 + 11 = 277363943098
+    from keepaway_sim.perception import LOC_RNG, drand48
+
+    wl = _loc_row(0.0)
+    assert drand48(wl) == 11 / 2 ** 48
+    assert drand48(wl) == 277363943098 / 2 ** 48
+    assert wl[LOC_RNG] == 277363943098.0
+    wl[LOC_RNG] = float(2 ** 48 - 1)  # wraps modulo 2**48
+    assert 0.0 <= drand48(wl) < 1.0
+
+
+def test_flag_distance_range_is_the_ut_inverse_quantisation():
+    # getMinMaxDistQuantizeValue(4.2, 0.01, 0.1): min = exp(invQmin(log(invQmin(4.2, 0.1)),
+    # 0.01)) = exp(invQmin(log 4.15 = 1.4231, 0.01) = 1.415) = 4.11653; max = exp(invQmax(
+    # log 4.25 = 1.4469, 0.01) = 1.455) = 4.28453; the sent 4.2 comes from d in [4.158, 4.242)
+    from keepaway_sim.perception import minmax_dist, quant_dist
+
+    lo, hi = minmax_dist(4.2, 0.01)
+    assert lo == pytest.approx(math.exp(1.415))
+    assert hi == pytest.approx(math.exp(1.455))
+    for d in (4.16, 4.2, 4.24):
+        assert quant_dist(d, 0.01) == pytest.approx(4.2)
+        assert lo < d < hi
+
+
+def test_localisation_of_a_still_agent_stays_within_the_quantisation_bound():
+    # agent truly at (3.2, -2.7) facing 0.31 rad (17.76 deg: the line gives 18); its particles
+    # start 0.5 m off, so every one is rejected and they are re-drawn around the closest flag,
+    # (f c) at (0, 0), 4.187 m away, sent as 4.2: range [4.1165, 4.2845] (test above) and 1 deg
+    # either side of the perceived direction, which is itself within 1 deg of the truth, so a
+    # survivor is at most (hi - lo) + hi * 2 deg = 0.168 + 0.150 m from the truth
+    from keepaway_sim import perception as P
+
+    pr = _loc_pr()
+    x0, y0, face = 3.2, -2.7, 0.31
+    neck_deg = 18
+    wl = _loc_row()
+    P.init_particles_at(wl, x0 + 0.5, y0)
+    bound = (math.exp(1.455) - math.exp(1.415)) + math.exp(1.455) * 2.0 * DEG
+    est = []
+    for _ in range(5):
+        x, y, ang = P.localise(wl, x0, y0, face, neck_deg, 0.0, 0.0, pr)
+        assert math.hypot(x - x0, y - y0) <= bound
+        assert abs(ang - face) < 1.0 * DEG  # the flags' mean direction, not a whole degree
+        est.append((x, y, ang))
+    assert est[0] != (x0, y0, face)  # the estimate is not the truth
+    assert est[-1] == est[-2]  # nothing moves: every particle survives, nothing is re-drawn
+    # particles at the truth stay there (no draw, no jitter)
+    P.init_particles_at(wl, x0, y0)
+    x, y, _ = P.localise(wl, x0, y0, face, neck_deg, 0.0, 0.0, pr)
+    assert (x, y) == pytest.approx((x0, y0), abs=1e-12)
+
+
+def test_localisation_moves_the_particles_by_the_sensed_velocity():
+    # updateParticlesAgent: after sense_body + (vx, vy), after the see that replaced by
+    # (vx, vy) / player_decay (0.4): particles at the truth moved 0.2 / 0.4 = 0.5 m in x
+    from keepaway_sim import perception as P
+
+    pr = _loc_pr()
+    wl = _loc_row()
+    P.init_particles_at(wl, 2.5, 1.0)
+    P.move_particles(wl, 0.2, 0.0, True)
+    assert wl[0] == pytest.approx(2.7)
+    x, y, _ = P.localise(wl, 3.0, 1.0, 0.0, 0, 0.2, 0.0, pr)
+    assert (x, y) == pytest.approx((3.0, 1.0), abs=1e-12)
+
+
+def test_localisation_is_reproducible_for_a_seed_and_off_gives_the_true_position():
+    task = TaskConfig(3, 2, 20.0, "server19")
+
+    def run(seed, loc):
+        game = KeepawayGame(task, seed=seed,
+                            behaviour=KeepawayParams(perception="server", wm_localisation=loc))
+        own = []
+        for _ in range(150):
+            game.step({k: 1 for k in game.deciding_keepers()})
+            if game.done:
+                game.reset()
+            own.append(np.array([game.world_model(a)["pos"][a] for a in range(5)]))
+            if not loc:
+                for a in range(5):
+                    if sees_now(_phases(game)[a], game.total_cycles):
+                        assert np.array_equal(own[-1][a], game.positions()[a])
+        return np.array(own), game.positions()
+
+    a, _ = run(21, True)
+    b, _ = run(21, True)
+    assert np.array_equal(a, b)
+    c, _ = run(22, True)
+    assert not np.array_equal(a, c)
+    off, _ = run(21, False)
+    assert not np.array_equal(a, off)

@@ -87,28 +87,30 @@ def fingerprint(case) -> str:
     return h.hexdigest()
 
 
-# Recorded from fidwm11 at 616ffde + the world models' collision detection (python
-# tests/sim/test_trajectory_fingerprints.py); the "full" cases are unchanged from ae51e09.
+# Recorded from fid at 78cf1e7 + the world models' localisation from the flags
+# (KeepawayParams.wm_localisation, on under perception "server": only the 8 "server" cases
+# changed; with it off every case gives the fingerprints of 78cf1e7); the "full" and "exact"
+# cases are unchanged from ae51e09.
 FINGERPRINTS = {
     'api-3v2-v9-full': '5a43724bf31353ea8a5140f8be57e793d2a32c934ca34ebba9fc38bb1d606879',
-    'api-3v2-v9-server': 'e5adfae3daeb5cd708340dbe7622f8353d7b0cc23666d78c0f48b45fa43d8f9a',
+    'api-3v2-v9-server': 'ae59a358cc6579320c94b2f6668ca477dd4f1c2f9efc050b30ac4fd89b63b57f',
     'api-3v2-server19-full': '4bd823ee6ef6e206c5a32868e4eda30e98427c64898c986491fcbdcdaada244e',
-    'api-3v2-server19-server': '1eebab1069c7bdc2668d64c75538a6d084d69375ac6ba6c7a935ff68b1cf5b29',
+    'api-3v2-server19-server': 'f76b6d1802c9b4e40b3e0e41e07b7975ab510284b2cac263007f467fdb712308',
     'api-4v3-v9-full': '9a92a592d649038482f6ab26b81309aec494b9092fc2ddd3995ed8660543d735',
-    'api-4v3-v9-server': 'c632877d6e26c8d6e84506481ac33c7baa24727ef75ec4d5add88994d95332e7',
+    'api-4v3-v9-server': '33fb4f70f2e6ecaf1d34a8142c7cfa6bea6aa4b5f649ee066a29bad5f1700371',
     'api-4v3-server19-full': '0d7b586b8f0484120a957529a44aee98491b4a0b400149ac4fe0938a5ecd96ba',
-    'api-4v3-server19-server': '7b74de04bd10cf8b616a328309a6d2768a5da6f5af57100d2cac5e987cfa8905',
+    'api-4v3-server19-server': 'a898419f4cab9727dc2d25253a8fb17dbc9f47805f12d81a088e314d7e3625f4',
     'run-3v2-v9-full-hand': 'a1b6b2e674f8e688aa7ae556096855ef3156a00856fb77cc05b23c495b18aa29',
     'run-3v2-server19-server-random':
-        'ccf3309f750fc241684e14964c0b1e61fd05c238dacd9eb2fc0a873842bd1193',
-    'run-5v4-v9-server-hand': '33124f741469574568c118919fdf48e0ac1777b32060a0fea495d7c704695615',
+        '699ea77aa3f8d1e0aeca4dc2d62cd8013b1328636bf0be63ef43e4729ce11fb9',
+    'run-5v4-v9-server-hand': '5fb8e8a76ebec1df25c90e482a3efa44e18f42661b593733dc8ab90751904d74',
     'run-5v4-server19-full-hold':
         '5e283a4c1166d4bdb78eae9c14a00b5ab58a04c379e4bbfd9f0eee0b6f67c8ae',
-    'step-4v3-server19-server': 'e7f3a54441c63d1aa26df0f93429cf82a8318da061be5f89eadf72aa45e58b39',
+    'step-4v3-server19-server': '12486aadc7b8b9132d825abec19d30996a1f127510d61979de54d12709b5a401',
     'api-3v2-v9-exact': '54457586c5611be1140a4d5b3a592e369a8648e779094629a8f27d5f7128a7e7',
     'api-3v2-v9-full-simple': '1ecba57b49049d915daaecf5792a27c4a03d305088f525c59fc0cfa34c7f9757',
     'api-4v3-server19-server-ut-switches':
-        '7838d81e580bddb71833baef27c0f9e222f4039703fb91f1f3fecfd5e8256e15',
+        '84729a0497f162b87db5959ae9558919e0d27b1818a8f021b28e334c9a84d109',
 }
 
 
