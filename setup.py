@@ -30,7 +30,7 @@ setup(
     package_data={
         "transfer_tools": ["mappings/*.json"],
         "keepaway_sim.ros": ["fastdds_profile.xml"],
-        "transfer_tools.experiments": ["scenarios/*.yaml"],
+        "transfer_tools.experiments": ["scenarios/*.yaml", "scenarios/paper_scale/*.yaml"],
     },
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),

@@ -42,6 +42,19 @@ def test_paper_settings_where_our_copy_states_them():
     assert pv.method_params["factor"] == 0.9
 
 
+def test_the_paper_scale_neat_scenario_has_the_papers_horizons():
+    """Not shipped by name (too long for this machine) but loadable by path, as users run it."""
+    path = SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper.yaml"
+    sc = load(str(path))
+    arms = {a.name: a for a in sc.arms}
+    assert (arms["rbf_to_neat"].target.hours, arms["neat"].target.hours) == (500.0, 1000.0)
+    assert sc.champion_episodes == 1000 and sc.threshold_s == 14.0
+    papers = {c.metric: c.paper for c in sc.claims}
+    assert papers["baseline_threshold_h"] == 700.0 and papers["best_block_s"] == 15.0
+    shipped = load("ort_value_policy")
+    assert {c.metric for c in shipped.claims} == set(papers)  # the same claims, shorter run
+
+
 def mutate(path: list, value):
     data = base()
     node = data

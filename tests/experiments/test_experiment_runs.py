@@ -120,8 +120,45 @@ def test_interrupted_run_resumes_to_the_uninterrupted_result(quick_runs, tmp_pat
 
 def test_out_dir_of_another_config_is_refused(quick_runs, capsys):
     root, _ = quick_runs
-    assert cli.main([RESUME, "--quick", "--trials", "3", "--out", str(root / RESUME)]) == 2
-    assert "holds results of a different config" in capsys.readouterr().err
+    assert cli.main([RESUME, "--quick", "--seed", "3", "--out", str(root / RESUME)]) == 2
+    err = capsys.readouterr().err
+    assert "holds results of a different config" in err and "seed differ" in err
+
+
+def test_new_claims_re_read_finished_trials(quick_runs, tmp_path):
+    """Analysis-only settings (claims, threshold, blocks) may change: the finished trials are
+    kept and re-summarised with the new settings, and config.yaml records them."""
+    import shutil
+    from dataclasses import replace
+    root, _ = quick_runs
+    out = tmp_path / "reread"
+    shutil.copytree(root / RESUME, out)
+    before = trial_files(out)
+    sc = load(RESUME, quick=True)
+    sc = replace(sc, threshold_s=4.0, claims=sc.claims[:1])
+    again = run(sc, out, quick=True, progress=False)
+    assert (again.ran, again.remaining) == (0, 0)
+    assert trial_files(out) == before
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["threshold_s"] == 4.0 and len(summary["claims"]) == 1
+    assert yaml.safe_load((out / "config.yaml").read_text())["threshold_s"] == 4.0
+
+
+def test_baseline_longer_than_transfer_is_read_over_its_whole_run(tmp_path):
+    """The paper-scale NEAT scenario's quick variant: the baseline runs twice as long as the
+    transfer arm; the comparison stops at transfer's end, the baseline claims read all of it."""
+    from transfer_tools.experiments.config import SCENARIO_DIR
+    path = SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper.yaml"
+    assert cli.main([str(path), "--quick", "--workers", "1", "--quiet",
+                     "--out", str(tmp_path / "p")]) == 0
+    summary = json.loads((tmp_path / "p" / "summary.json").read_text())
+    target = summary["comparisons"][0]["target"]
+    assert (target["horizon_h"], target["transfer_run_h"]) == (0.2, 0.2)
+    assert target["baseline_run_h"] == pytest.approx(0.4)
+    claims = {c["metric"]: c for c in summary["claims"]}
+    best = claims["best_block_s"]
+    assert best["ours"] == [target["transfer_best_s"], target["baseline_best_s"]]
+    assert best["verdict"] == "not assessed (quick run)"
 
 
 def test_process_pool_gives_the_same_curves(quick_runs, tmp_path):

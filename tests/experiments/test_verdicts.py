@@ -113,3 +113,48 @@ def test_compare_feeds_the_rules_holm_p_and_the_non_inferiority_interval(tmp_pat
     assert d["final_diff_s"] == pytest.approx(-2.0)
     assert d["final_diff_low_s"] == pytest.approx(-2.0 - half)
     assert d["better_until_h"] == 1.0 and d["horizon_h"] == 2.0
+
+
+def test_baseline_threshold_reads_the_baselines_whole_run():
+    """"About 700 h without transfer": the baseline's own run, which may outlast the comparison."""
+    c = check("baseline_threshold_h", paper=700.0, baseline_run_threshold_h=650.0,
+              baseline_run_h=1000.0)
+    assert c["verdict"] == V.AGREE and "650 h" in c["reason"] and "700 h" in c["reason"]
+    assert check("baseline_threshold_h", paper=700.0, baseline_run_threshold_h=300.0,
+                 baseline_run_h=1000.0)["verdict"] == V.SIZE
+    never = dict(baseline_run_threshold_h=None)
+    short = check("baseline_threshold_h", paper=700.0, baseline_run_h=40.0, **never)
+    assert short["verdict"] == V.INCONCLUSIVE and "too short" in short["reason"]
+    long = check("baseline_threshold_h", paper=700.0, baseline_run_h=1000.0, **never)
+    assert long["verdict"] == V.DISAGREE and "1000 h" in long["reason"]
+
+
+def test_best_block_needs_transfer_above_baseline_and_near_the_paper():
+    kw = dict(transfer_run_h=500.0, baseline_run_h=1000.0)
+    c = check("best_block_s", paper=15.0, transfer_best_s=14.2, baseline_best_s=13.0, **kw)
+    assert c["verdict"] == V.AGREE and "14.20 s" in c["reason"] and "15.00 s" in c["reason"]
+    assert check("best_block_s", paper=15.0, transfer_best_s=8.0, baseline_best_s=7.0,
+                 **kw)["verdict"] == V.SIZE
+    assert check("best_block_s", paper=15.0, transfer_best_s=14.9, baseline_best_s=15.1,
+                 **kw)["verdict"] == V.DISAGREE
+
+
+def test_compare_reads_each_arm_over_its_own_run():
+    """A baseline twice as long as transfer: the comparison stops at 2 blocks, the baseline's
+    threshold and best block come from all 4 of its blocks."""
+    from transfer_tools.experiments.analysis import compare
+    from transfer_tools.experiments.config import from_dict
+    sc = from_dict({"arms": [{"name": "t", "target": {"representation": "rbf", "hours": 2}},
+                             {"name": "b", "target": {"representation": "rbf", "hours": 4}}],
+                    "comparisons": [{"transfer": "t", "baseline": "b"}], "trials": 2,
+                    "block_hours": 1.0, "threshold_s": 9.0}, "hand")
+    x = np.array([[6.0, 8.0], [6.0, 10.0]])
+    y = np.array([[4.0, 5.0, 8.0, 12.0], [4.0, 5.0, 8.0, 10.0]])
+    blocks = {"t": {"target": x, "total": x}, "b": {"target": y, "total": y}}
+    d = compare(sc, blocks, "t", "b")["target"]
+    assert d["horizon_h"] == 2.0 and d["baseline_threshold_h"] is None
+    assert (d["transfer_run_h"], d["baseline_run_h"]) == (2.0, 4.0)
+    assert (d["transfer_best_s"], d["baseline_best_s"]) == (9.0, 11.0)
+    # baseline mean 8 then 11: crosses 9 a third into its 4th block
+    assert d["baseline_run_threshold_h"] == pytest.approx(3.0 + 1.0 / 3.0)
+    assert d["transfer_run_threshold_h"] == 2.0

@@ -59,12 +59,32 @@ def _first(values: np.ndarray) -> float | None:
     return _num(values[ok[0]]) if ok.size else None
 
 
+def _best(mean: np.ndarray) -> float | None:
+    ok = mean[~np.isnan(mean)]
+    return _num(ok.max()) if ok.size else None
+
+
+def _whole_runs(sc: Scenario, x: np.ndarray, y: np.ndarray) -> dict[str, Any]:
+    """Each arm over its own whole run (arms may run for different hours, e.g. a baseline run
+    twice as long): horizon, best block mean and time to the threshold."""
+    d: dict[str, Any] = {}
+    for side, m in (("transfer", x), ("baseline", y)):
+        mean = stats.mean_ci(m).mean
+        d[f"{side}_run_h"] = m.shape[1] * sc.block_hours
+        d[f"{side}_best_s"] = _best(mean)
+        d[f"{side}_run_threshold_h"] = (None if sc.threshold_s is None else
+                                        stats.time_to_threshold(mean, sc.threshold_s,
+                                                                sc.block_hours))
+    return d
+
+
 def compare(sc: Scenario, blocks: dict, transfer: str, baseline: str) -> dict[str, Any]:
     """Statistics of one transfer arm against its baseline, on both time axes."""
     b = sc.block_hours
     out: dict[str, Any] = {"transfer": transfer, "baseline": baseline}
     for axis in AXES:
         x, y = blocks[transfer][axis], blocks[baseline][axis]
+        whole = _whole_runs(sc, x, y) if axis == "target" else {}
         n = min(x.shape[1], y.shape[1])
         x, y = x[:, :n], y[:, :n]
         sx, sy = stats.mean_ci(x), stats.mean_ci(y)
@@ -89,6 +109,7 @@ def compare(sc: Scenario, blocks: dict, transfer: str, baseline: str) -> dict[st
                 d[f"{side}_threshold_h"] = stats.time_to_threshold(s.mean, sc.threshold_s, b)
                 d[f"{side}_threshold_block_h"] = stats.time_to_threshold(
                     s.mean, sc.threshold_s, b, interpolate=False)
+        d.update(whole)
         out[axis] = d
     return out
 

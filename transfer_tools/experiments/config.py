@@ -111,7 +111,8 @@ class Claim:
     text: str
     """the claim as the paper states it"""
     metric: str
-    """starts_higher | better_until_h | threshold_total_h | threshold_target_h | final_not_worse"""
+    """starts_higher | better_until_h | threshold_total_h | threshold_target_h | final_not_worse |
+    baseline_threshold_h | best_block_s (transfer_tools.experiments.verdicts)"""
     comparison: int = 0
     """index into comparisons"""
     paper: float | None = None
@@ -164,7 +165,7 @@ class Scenario:
 
 
 METRICS = ("starts_higher", "better_until_h", "threshold_total_h", "threshold_target_h",
-           "final_not_worse")
+           "final_not_worse", "baseline_threshold_h", "best_block_s")
 
 
 # semantic checks ----------------------------------------------------------------------------
@@ -304,7 +305,8 @@ def validate(sc: Scenario) -> Scenario:
         if not 0 <= claim.comparison < len(sc.comparisons):
             raise ValueError(f"{sc.name}.claims[{i}].comparison: index out of range "
                              f"0..{len(sc.comparisons) - 1}")
-        if claim.metric.startswith("threshold") and sc.threshold_s is None:
+        if ((claim.metric.startswith("threshold") or claim.metric == "baseline_threshold_h")
+                and sc.threshold_s is None):
             raise ValueError(f"{sc.name}.threshold_s: claim {i} ({claim.metric}) needs it")
     return sc
 

@@ -40,17 +40,26 @@ class RunOutcome:
     summary: dict[str, Any] | None
 
 
+ANALYSIS_FIELDS = ("description", "trials", "block_hours", "threshold_s", "alpha", "comparisons",
+                   "claims")
+"""Scenario fields that change only how finished trials are read (or how many are run), not
+what a trial plays: an --out may be continued and re-summarised with new values of these."""
+
+
 def prepare_out(sc: Scenario, out: Path, quick: bool) -> None:
-    """Save the resolved config; refuse an --out holding a different scenario's results."""
-    resolved = {"quick": quick, **to_dict(sc)}
+    """Save the resolved config; refuse an --out holding results of other trial settings."""
+    resolved = json.loads(json.dumps({"quick": quick, **to_dict(sc)}))
     path = out / "config.yaml"
     if path.exists():
         old = yaml.safe_load(path.read_text())
-        if old != json.loads(json.dumps(resolved)):
-            raise ValueError(f"{out}: holds results of a different config (see {path}); "
-                             f"use another --out or delete it")
-        return
-    atomic_write(path, yaml.safe_dump(json.loads(json.dumps(resolved)), sort_keys=False))
+        differ = sorted(k for k in set(old) | set(resolved) if old.get(k) != resolved.get(k))
+        played = [k for k in differ if k not in ANALYSIS_FIELDS]
+        if played:
+            raise ValueError(f"{out}: holds results of a different config ({', '.join(played)} "
+                             f"differ; see {path}); use another --out or delete it")
+        if not differ:
+            return
+    atomic_write(path, yaml.safe_dump(resolved, sort_keys=False))
 
 
 def _pool_results(sc: Scenario, jobs: list[tuple[str, int]], workers: int

@@ -20,6 +20,14 @@ the numbers it was read from. Significance is Holm-adjusted over a comparison's 
   with a paper figure P for transfer's time T: agree if |T - P| <= tolerance * P (or T <= P when
   the paper's figure is an upper bound, "under P h"), else same direction, different size;
   without P: agree. Baseline first (or only baseline) -> disagree. Neither -> not reached.
+- baseline_threshold_h ("about P h without transfer"): the baseline's time to the threshold
+  over its whole run B: agree if |B - P| <= tolerance * P, else same direction, different size;
+  never reached in a run of R h: disagree if R >= (1 + tolerance) * P, else inconclusive (the
+  run is too short to tell).
+- best_block_s ("the best average with transfer, P s, is better than the best without"): the
+  best block mean of each arm's mean curve over its whole run: transfer's best above
+  baseline's and within tolerance * P of P -> agree; above but outside -> same direction,
+  different size; not above -> disagree.
 """
 
 from __future__ import annotations
@@ -116,6 +124,38 @@ def threshold(d: dict[str, Any], paper: float | None, tolerance: float,
     return (AGREE if ok else SIZE), why
 
 
+def baseline_threshold(d: dict[str, Any], paper: float | None,
+                       tolerance: float) -> tuple[str, str]:
+    """Verdict for "without transfer the threshold takes about `paper` hours"."""
+    b, run = d.get("baseline_run_threshold_h"), d.get("baseline_run_h")
+    rule = "" if paper is None else f"; paper about {_h(paper)}, tolerance +-{100 * tolerance:g}%"
+    if b is None:
+        why = f"baseline never reaches it in its {_h(run)}{rule}"
+        if paper is not None and run is not None and run >= (1.0 + tolerance) * paper:
+            return DISAGREE, why
+        return (INCONCLUSIVE if paper is not None else NOT_REACHED), why + (
+            " (run too short to tell)" if paper is not None else "")
+    why = f"baseline {_h(b)} (run of {_h(run)}){rule}"
+    if paper is None or within(b, paper, tolerance):
+        return AGREE, why
+    return SIZE, why
+
+
+def best_block(d: dict[str, Any], paper: float | None, tolerance: float) -> tuple[str, str]:
+    """Verdict for "transfer's best average (about `paper` s) beats the baseline's best"."""
+    t, b = d.get("transfer_best_s"), d.get("baseline_best_s")
+    rule = "" if paper is None else f"; paper {_s(paper)}, tolerance +-{100 * tolerance:g}%"
+    why = (f"best block transfer {_s(t)} in {_h(d.get('transfer_run_h'))} vs baseline {_s(b)} "
+           f"in {_h(d.get('baseline_run_h'))}{rule}")
+    if t is None or b is None:
+        return INCONCLUSIVE, why + " (no data)"
+    if t <= b:
+        return DISAGREE, why
+    if paper is None or within(t, paper, tolerance):
+        return AGREE, why
+    return SIZE, why
+
+
 def check_claim(claim, comp: dict[str, Any], alpha: float, quick: bool) -> dict[str, Any]:
     """Our numbers for a claim's metric, its verdict and the reason (with the numbers)."""
     tg, tt = comp["target"], comp["total"]
@@ -133,6 +173,12 @@ def check_claim(claim, comp: dict[str, Any], alpha: float, quick: bool) -> dict[
         d = tt if m == "threshold_total_h" else tg
         ours = [d.get("transfer_threshold_h"), d.get("baseline_threshold_h")]
         verdict, why = threshold(d, claim.paper, claim.tolerance, claim.paper_is_bound)
+    elif m == "baseline_threshold_h":
+        ours = [tg.get("baseline_run_threshold_h"), tg.get("baseline_run_h")]
+        verdict, why = baseline_threshold(tg, claim.paper, claim.tolerance)
+    elif m == "best_block_s":
+        ours = [tg.get("transfer_best_s"), tg.get("baseline_best_s")]
+        verdict, why = best_block(tg, claim.paper, claim.tolerance)
     else:
         raise ValueError(f"unknown claim metric {m!r}")
     if quick:

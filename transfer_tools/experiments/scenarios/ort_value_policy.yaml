@@ -36,6 +36,14 @@ claims:
     metric: threshold_total_h
     paper: 100.0
     paper_is_bound: true      # "less than 100 simulator hours"
+  - text: "without transfer, NEAT takes approximately 700 simulator hours to reach 14.0 s"
+    metric: baseline_threshold_h
+    paper: 700.0              # a 40 h run cannot tell: see paper_scale/ort_value_policy_paper.yaml
+  - text: >-
+      the best learned average performance with ORT, 15.0 s, is better than the best of NEAT
+      learning without transfer (in 1,000 simulator hours)
+    metric: best_block_s
+    paper: 15.0
 quick:
   trials: 2
   block_hours: 0.1
