@@ -28,7 +28,7 @@ setup(
     version="0.1.0",
     packages=find_packages(include=["keepaway_sim*", "keeper_agents*", "transfer_tools*"]),
     package_data={
-        "transfer_tools": ["mappings/*.json"],
+        "transfer_tools.methods": ["mappings/*.json"],
         "keepaway_sim.ros": ["fastdds_profile.xml"],
         "transfer_tools.experiments": ["scenarios/*.yaml", "scenarios/paper_scale/*.yaml"],
     },

@@ -16,7 +16,7 @@ import numpy as np
 from keepaway_sim import TaskConfig
 from keeper_agents.representations import make_representation
 from keeper_agents.trainer import TrainConfig, train
-from transfer_tools.complexification import complexify
+from transfer_tools.methods.complexification import complexify
 
 
 def blocks(hours: np.ndarray, holds: np.ndarray, total: float, n: int) -> list[float]:

@@ -18,8 +18,8 @@ from keepaway_sim import TaskConfig
 from keepaway_sim.curve_stats import sample_mean_ci
 from keeper_agents.representations import make_representation
 from keeper_agents.trainer import TrainConfig, train
-from transfer_tools.methods import transfer
-from transfer_tools.play import FixedPolicy, hold_time, play
+from transfer_tools.methods.registry import transfer
+from transfer_tools.experience.collect import FixedPolicy, hold_time, play
 
 
 @dataclass

@@ -5,7 +5,7 @@
 # An explicit command-line flag wins over a value from this file.
 /**:
   ros__parameters:
-    # transfer method (transfer_tools.methods.METHODS) [read-only]
+    # transfer method (transfer_tools.methods.registry.METHODS) [read-only]
     method: value_to_value
     # target representation name [read-only]
     target: rbf

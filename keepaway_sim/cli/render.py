@@ -119,7 +119,7 @@ def write(args, frames: list[dict], name: str, fps: int) -> None:
 def render_bag(args) -> int:
     """Render episode --episode of a recorded bag from its field markers (no ROS needed)."""
     from transfer_tools.bag import BagError
-    from transfer_tools.recorded_episodes import episode_frames, frame_spacing_cycles
+    from transfer_tools.replay.recorded_episodes import episode_frames, frame_spacing_cycles
     try:
         check_counts(args)
         name = f"{Path(args.bag).stem}_ep{args.episode}"

@@ -28,7 +28,7 @@ from keepaway_sim.outputs import check_output_file
 from keepaway_sim.ros.node_params import (
     STRS, ConfigError, Rule, declare_config, explicit_flags, fail,
 )
-from transfer_tools.offline_run import TransferSpec
+from transfer_tools.methods.offline_run import TransferSpec
 from transfer_tools.ros.replay_node import END_TOPIC, strip_ros_args
 
 
@@ -129,8 +129,8 @@ def output_path(cfg: OfflineConfig) -> Path:
 def check_config(cfg: OfflineConfig) -> None:
     """ValueError saying what is wrong before any tuple is collected."""
     from keepaway_sim.ros.topics import keeper_index
-    from transfer_tools.methods import get_method
-    from transfer_tools.offline_run import check_spec
+    from transfer_tools.methods.registry import get_method
+    from transfer_tools.methods.offline_run import check_spec
 
     if not cfg.agents:
         raise ValueError("agents must name at least one keeper_<k>")
@@ -165,8 +165,8 @@ def select_tuples(messages: list, cfg: OfflineConfig) -> list:
 def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     """Train the target from Experience messages exactly as `transfer` does; (result, path)."""
     from transfer_tools.errors import NoExperienceError
-    from transfer_tools.experience import from_messages
-    from transfer_tools.offline_run import run_transfer
+    from transfer_tools.experience.table import from_messages
+    from transfer_tools.methods.offline_run import run_transfer
 
     origin = ", ".join(f"/keepaway/{a}/experience" for a in cfg.agents)
     if not messages:

@@ -1,10 +1,11 @@
 """Swap requests: validate at once (a bad request changes nothing), prepare in the background.
 
-Methods: `fresh` (new representation), `checkpoint` (load source_path), and every transfer
-method of transfer_tools.methods (`complexify`, alias `complexification`, from the keeper's
-current representation; `value_to_value`, `policy_to_value`, ... from the experience recorded
-in the bag source_path). `check_request` raises ValueError with the reason; `prepare` builds. Both may import a
-plugin (torch for nn): keepers run them off the decision thread; `check_name` never imports one.
+Methods: `fresh` (new representation), `checkpoint` (load source_path), and every transfer method
+of transfer_tools.methods.registry (`complexify`, alias `complexification`, from the keeper's
+current representation; `value_to_value`, `policy_to_value`, ... from the experience recorded in
+the bag source_path). `check_request` raises ValueError with the reason; `prepare` builds. Both may
+import a plugin (torch for nn): keepers run them off the decision thread; `check_name` never
+imports one.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ ALIASES = {"complexification": "complexify"}
 def transfer_methods() -> dict:
     """transfer_tools' registered methods (empty if that package is not installed)."""
     try:
-        from transfer_tools.methods import METHODS
+        from transfer_tools.methods.registry import METHODS
     except ImportError:
         return {}
     return METHODS
@@ -108,6 +109,6 @@ def prepare(plan: SwapPlan, task, seed: int, current=None, agent: str | None = N
     target = make_representation(plan.representation, task, plan.params, seed)
     if plan.method == FRESH:
         return target
-    from transfer_tools.experience import read_experience
+    from transfer_tools.experience.table import read_experience
     experience = read_experience(plan.source_path, agent) if plan.source_path else None
     return transfer_methods()[plan.method].run(target, experience, current).target

@@ -77,7 +77,7 @@ def test_neat_shared_generations_curve():
 
 
 def test_hand_coded_collect():
-    from transfer_tools.play import FixedPolicy, play
+    from transfer_tools.experience.collect import FixedPolicy, play
     task = TaskConfig()
     res = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=4, tuples=150, record=True)
     check("hand_coded_collect", digest(res.hold_time_s, np.array([res.total_cycles])) +
@@ -86,8 +86,8 @@ def test_hand_coded_collect():
 
 def test_cmac_collect_and_bag(cmac_run, tmp_path):
     from transfer_tools.bag import BagReader
-    from transfer_tools.experience import read_experience, write_experience
-    from transfer_tools.play import play
+    from transfer_tools.experience.table import read_experience, write_experience
+    from transfer_tools.experience.collect import play
     task = TaskConfig()
     reps = cmac_run.representations
     for r in reps:

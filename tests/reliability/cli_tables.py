@@ -291,9 +291,9 @@ def fixtures(tmp: Path) -> dict[str, str]:
     from keeper_agents.trainer import TrainConfig, train
     from keepaway_sim import TaskConfig
     from transfer_tools.bag import BagWriter
-    from transfer_tools.experience import (EXPERIENCE_TYPE, experience_topic, to_messages,
+    from transfer_tools.experience.table import (EXPERIENCE_TYPE, experience_topic, to_messages,
                                            write_experience)
-    from transfer_tools.play import FixedPolicy, play
+    from transfer_tools.experience.collect import FixedPolicy, play
 
     tmp.mkdir(parents=True, exist_ok=True)
     task = TaskConfig()

@@ -5,7 +5,7 @@ import math
 import pytest
 
 from transfer_tools.errors import TransferError
-from transfer_tools.experience import from_messages
+from transfer_tools.experience.table import from_messages
 
 
 def tuple_(i, **change):

@@ -11,7 +11,7 @@ from keeper_agents.representations.base import resolve_params
 from keepaway_sim import TaskConfig
 from keepaway_sim.validation import interval
 from transfer_tools.experiments import config as scenario_config
-from transfer_tools.methods import METHODS
+from transfer_tools.methods.registry import METHODS
 
 BAD = [math.nan, math.inf, -math.inf, -1, -1e-9, "1", True, None, [1], {"a": 1}]
 

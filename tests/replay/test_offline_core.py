@@ -11,7 +11,7 @@ from transfer_tools.bag import BagReader
 from transfer_tools.cli.collect import main as collect_main
 from transfer_tools.cli.transfer import main as transfer_main
 from transfer_tools.errors import NoExperienceError
-from transfer_tools.experience import read_experience
+from transfer_tools.experience.table import read_experience
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,7 @@ from PIL import Image
 from keepaway_sim import KeepawayGame, TaskConfig, make_policy
 from keepaway_sim.cli.render import main as render_main
 from transfer_tools.bag import BagError, BagWriter
-from transfer_tools.recorded_episodes import episode_frames, frame_spacing_cycles
+from transfer_tools.replay.recorded_episodes import episode_frames, frame_spacing_cycles
 
 MARKERS, EPISODES = "visualization_msgs/msg/MarkerArray", "keepaway_msgs/msg/EpisodeSummary"
 

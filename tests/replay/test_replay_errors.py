@@ -9,7 +9,7 @@ from mcap.writer import Writer
 
 from keeper_agents.ros.offline_keeper import parse_args as offline_args
 from transfer_tools.bag import BagReader, WriterParams, recover
-from transfer_tools.replay_schedule import ReplayOptions, plan_replay, schedule
+from transfer_tools.replay.schedule import ReplayOptions, plan_replay, schedule
 from transfer_tools.ros.replay_node import main as replay_main
 
 from test_replay_schedule import write_game

@@ -21,7 +21,7 @@ from replay_procs import (
 )
 from transfer_tools.bag import BagReader, recover
 from transfer_tools.cli.transfer import main as transfer_main
-from transfer_tools.replay_schedule import ReplayOptions, plan_replay, schedule
+from transfer_tools.replay.schedule import ReplayOptions, plan_replay, schedule
 
 pytestmark = pytest.mark.ros
 

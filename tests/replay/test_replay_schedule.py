@@ -6,7 +6,7 @@ import math
 import pytest
 
 from transfer_tools.bag import BagError, BagReader, BagWriter
-from transfer_tools.replay_schedule import (
+from transfer_tools.replay.schedule import (
     CYCLE_NS, EpisodeSpan, Pacer, ReplayOptions, ReplayProgress, clock_time_ns, episode_at,
     episode_spans, plan_replay, schedule,
 )

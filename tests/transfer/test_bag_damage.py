@@ -9,8 +9,8 @@ from keepaway_sim.cli.render import main as render_main
 from transfer_tools.bag import BagError, BagReader, NothingToRecoverError, recover
 from transfer_tools.cli.recover import main as recover_main
 from transfer_tools.cli.transfer import main as transfer_main
-from transfer_tools.experience import read_experience
-from transfer_tools.replay_schedule import ReplayOptions, plan_replay, schedule
+from transfer_tools.experience.table import read_experience
+from transfer_tools.replay.schedule import ReplayOptions, plan_replay, schedule
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -50,7 +50,7 @@ def _replay(path):
 
 # reader -> (function, its result on an intact bag, whether it reads the chunks)
 READERS = {"messages": (_read_all, TOTAL, True), "topics": (_topics, TOTAL, False),
-           "experience": (_experience, 40, True), "replay_schedule": (_replay, TOTAL, True)}
+           "experience": (_experience, 40, True), "replay": (_replay, TOTAL, True)}
 
 
 @pytest.mark.parametrize("name", NAMES)

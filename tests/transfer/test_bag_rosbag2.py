@@ -15,7 +15,7 @@ from mcap.reader import make_reader
 
 from damaged_bags import TOTAL_MESSAGES, write_run_bag
 from transfer_tools.bag import BagError, BagReader, BagWriter, recover
-from transfer_tools.experience import read_experience, write_experience
+from transfer_tools.experience.table import read_experience, write_experience
 
 TOPIC = "/keepaway/keeper_0/experience"
 TYPE = "keepaway_msgs/msg/Experience"

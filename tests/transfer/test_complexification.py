@@ -7,7 +7,7 @@ import pytest
 from keepaway_sim import TaskConfig
 from keeper_agents.representations import make_representation
 from keeper_agents.smdp_keeper import SmdpKeeper
-from transfer_tools.complexification import complexified, complexify, detach
+from transfer_tools.methods.complexification import complexified, complexify, detach
 from transfer_tools.errors import TransferError
 
 TASK = TaskConfig()

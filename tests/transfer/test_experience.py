@@ -7,11 +7,11 @@ import pytest
 from keepaway_sim import TaskConfig
 from transfer_tools.bag import BagWriter
 from transfer_tools.errors import NoExperienceError
-from transfer_tools.experience import (
+from transfer_tools.experience.table import (
     ExperienceTable, episode_returns, from_messages, read_experience, to_messages,
     write_experience,
 )
-from transfer_tools.play import FixedPolicy, play
+from transfer_tools.experience.collect import FixedPolicy, play
 
 
 TUPLES = 600  # enough for a dozen whole episodes of hand-coded keepers (UT skills hold longer)

@@ -9,12 +9,12 @@ import pytest
 from keepaway_sim import TaskConfig
 from keeper_agents.representations import make_representation
 from transfer_tools.errors import MappingError, TransferError
-from transfer_tools.experience import ExperienceTable, from_messages
-from transfer_tools.mapping import default_mapping, load_mapping
-from transfer_tools.methods import METHODS, get_method, transfer
-from transfer_tools.policy_to_value import return_targets
-from transfer_tools.task_transfer import TaskTransferParams, mapped_examples
-from transfer_tools.value_fit import agreement, greedy_action
+from transfer_tools.experience.table import ExperienceTable, from_messages
+from transfer_tools.methods.mapping import default_mapping, load_mapping
+from transfer_tools.methods.registry import METHODS, get_method, transfer
+from transfer_tools.methods.policy_to_value import return_targets
+from transfer_tools.methods.task_transfer import TaskTransferParams, mapped_examples
+from transfer_tools.methods.value_fit import agreement, greedy_action
 
 TASK = TaskConfig()
 

@@ -8,7 +8,7 @@ from keepaway_sim import TaskConfig
 from keeper_agents.representations import load_representation, make_representation
 from transfer_tools.cli.collect import main as collect_main
 from transfer_tools.cli.transfer import main as transfer_main
-from transfer_tools.experience import read_experience
+from transfer_tools.experience.table import read_experience
 
 
 @pytest.fixture(scope="module")

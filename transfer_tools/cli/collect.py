@@ -13,8 +13,8 @@ from keepaway_sim.cli.args import SEED, Parser, add_force, number, task_name
 from keepaway_sim.outputs import check_output_file
 from keepaway_sim.policies import POLICIES
 from transfer_tools.cli.common import run_cli
-from transfer_tools.experience import write_experience
-from transfer_tools.play import FixedPolicy, play
+from transfer_tools.experience.table import write_experience
+from transfer_tools.experience.collect import FixedPolicy, play
 
 
 def parser() -> Parser:

@@ -13,9 +13,9 @@ from keeper_agents.representations.registry import REGISTRY
 from keepaway_sim.cli.args import SEED, Parser, add_force, number, task_name
 from keepaway_sim.outputs import check_output_file
 from transfer_tools.cli.common import episode_range, json_dict, run_cli
-from transfer_tools.experience import read_experience
-from transfer_tools.methods import METHODS
-from transfer_tools.offline_run import TransferSpec, check_spec, run_transfer
+from transfer_tools.experience.table import read_experience
+from transfer_tools.methods.registry import METHODS
+from transfer_tools.methods.offline_run import TransferSpec, check_spec, run_transfer
 
 
 def parser() -> argparse.ArgumentParser:

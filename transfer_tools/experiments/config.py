@@ -25,8 +25,8 @@ TASK_METHODS = ("task", "task_and_representation")  # source and target tasks di
 
 
 def transfer_methods() -> dict:
-    """The registered transfer methods (transfer_tools.methods.METHODS), by name."""
-    from transfer_tools.methods import METHODS
+    """The registered transfer methods (transfer_tools.methods.registry.METHODS), by name."""
+    from transfer_tools.methods.registry import METHODS
     return METHODS
 
 
@@ -86,7 +86,7 @@ class ArmSpec:
     collect: CollectSpec | None = None
     """experience recorded from the source (ORT methods)"""
     method: str | None = None
-    """transfer method name (transfer_tools.methods.METHODS); None = no transfer"""
+    """transfer method name (transfer_tools.methods.registry.METHODS); None = no transfer"""
     method_params: dict = field(default_factory=dict)
     """method parameters (the method's params dataclass; unknown keys are rejected)"""
 

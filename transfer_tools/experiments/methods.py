@@ -1,4 +1,5 @@
-"""Applies a `transfer_tools.methods` transfer between a trial's source keepers and its target.
+"""Applies a `transfer_tools.methods.registry` transfer between a trial's source keepers and
+its target.
 
 Complexification (Algorithm 1) attaches each keeper's target to that keeper's source; the
 offline methods (2a-2d and the future-work ones) train one target from the pooled tuples,
@@ -14,7 +15,7 @@ import numpy as np
 
 from keeper_agents.representations import make_representation
 from keeper_agents.representations.base import Representation
-from transfer_tools.experience import ExperienceTable
+from transfer_tools.experience.table import ExperienceTable
 
 
 @dataclass
@@ -44,7 +45,7 @@ def apply(method: str, params: dict, sources: list[Representation],
           experience: ExperienceTable | None, target_name: str, task, target_params: dict,
           seeds: list[int]) -> Transferred:
     """Build the target (one per seed), transfer into it, return the keepers' representations."""
-    from transfer_tools.methods import transfer
+    from transfer_tools.methods.registry import transfer
     targets = [make_representation(target_name, task, target_params, s) for s in seeds[:1]]
     if method == "complexify":
         targets += [make_representation(target_name, task, target_params, s) for s in seeds[1:]]

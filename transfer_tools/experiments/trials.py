@@ -111,7 +111,7 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
     sources = None
     experience = None
     if arm.source is not None and arm.source.hours == 0:
-        from transfer_tools.play import FixedPolicy
+        from transfer_tools.experience.collect import FixedPolicy
         sources = [FixedPolicy(_task(arm.source), arm.source.representation,
                                derive_seed(seed, 1))]
     elif arm.source is not None:
@@ -121,7 +121,7 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
         phases.append(("source", src.sim_hours, src.hold_time_s, 0.0))
         info["source_wall_s"] = round(src.wall_s, 3)
     if arm.collect is not None:
-        from transfer_tools.play import play
+        from transfer_tools.experience.collect import play
         c = arm.collect
         for r in sources:
             r.explore = c.learning

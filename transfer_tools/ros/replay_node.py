@@ -140,7 +140,7 @@ def check_config(cfg: ReplayConfig) -> None:
 def open_plan(cfg: ReplayConfig, warn):
     """Check the bag and the options; skip (and `warn` about) types that are not installed."""
     from transfer_tools.bag import BagReader
-    from transfer_tools.replay_schedule import ReplayOptions, plan_replay
+    from transfer_tools.replay.schedule import ReplayOptions, plan_replay
     from transfer_tools.ros.recorder_node import message_class
 
     reader = BagReader(cfg.bag)
@@ -187,7 +187,7 @@ class ReplayNode:
         from std_msgs.msg import String
         from std_srvs.srv import SetBool
 
-        from transfer_tools.replay_schedule import Pacer
+        from transfer_tools.replay.schedule import Pacer
         from transfer_tools.ros.recorder_node import message_class
 
         self.plan, self.cfg = plan, params.config
@@ -247,7 +247,7 @@ class Replay:
     """The replay loop: pace, publish, keep subscribers in step, report progress."""
 
     def __init__(self, rn: ReplayNode, loop, say):
-        from transfer_tools.replay_schedule import ReplayProgress
+        from transfer_tools.replay.schedule import ReplayProgress
         self.rn, self.loop, self.say = rn, loop, say
         self.progress = ReplayProgress()
         self.stop = False
@@ -279,7 +279,7 @@ class Replay:
 
     def run_pass(self) -> dict[str, int]:
         """One pass over the schedule; topic -> messages published."""
-        from transfer_tools.replay_schedule import schedule
+        from transfer_tools.replay.schedule import schedule
         rn, progress, cfg = self.rn, self.progress, self.rn.cfg
         rn.pacer.restart()
         counts: dict[str, int] = {}

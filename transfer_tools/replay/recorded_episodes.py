@@ -1,10 +1,10 @@
 """Recorded episodes of a bag as renderer snapshots (keepaway_sim.render), no rclpy.
 
 Positions come from the simulator's field markers (visualization_msgs/MarkerArray on
-/keepaway/field: namespaces keepers, takers, ball, region), episode bounds and outcomes from
-the EpisodeSummary messages (replay_schedule.episode_spans). A marker stamped t belongs to the
-episode whose span (end - duration, end] holds t, at cycle (t - start) / 100 ms. Markers carry
-no body angles: snapshots hold NaN there, so the renderer draws no heading.
+/keepaway/field: namespaces keepers, takers, ball, region), episode bounds and outcomes from the
+EpisodeSummary messages (transfer_tools.replay.schedule.episode_spans). A marker stamped t belongs
+to the episode whose span (end - duration, end] holds t, at cycle (t - start) / 100 ms. Markers
+carry no body angles: snapshots hold NaN there, so the renderer draws no heading.
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 from transfer_tools.bag import BagError, BagReader
-from transfer_tools.replay_schedule import CYCLE_NS, EpisodeSpan, episode_at, episode_spans
+from transfer_tools.replay.schedule import CYCLE_NS, EpisodeSpan, episode_at, episode_spans
 
 MARKER_TYPE = "visualization_msgs/msg/MarkerArray"
 END_REASONS = {1: "ball_out", 2: "taken"}

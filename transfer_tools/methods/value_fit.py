@@ -13,7 +13,7 @@ import numpy as np
 
 from keeper_agents.representations.base import ValueRepresentation
 from transfer_tools.errors import TransferError
-from transfer_tools.result import Progress
+from transfer_tools.methods.result import Progress
 
 
 @dataclass(frozen=True)

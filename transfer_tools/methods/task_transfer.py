@@ -16,11 +16,11 @@ from typing import ClassVar
 import numpy as np
 
 from transfer_tools.errors import MappingError
-from transfer_tools.experience import ExperienceTable
-from transfer_tools.mapping import InterTaskMapping, default_mapping, load_mapping
-from transfer_tools.policy_to_value import return_targets
-from transfer_tools.result import Progress, TransferResult
-from transfer_tools.value_fit import ValueExamples, fit_value
+from transfer_tools.experience.table import ExperienceTable
+from transfer_tools.methods.mapping import InterTaskMapping, default_mapping, load_mapping
+from transfer_tools.methods.policy_to_value import return_targets
+from transfer_tools.methods.result import Progress, TransferResult
+from transfer_tools.methods.value_fit import ValueExamples, fit_value
 
 
 @dataclass(frozen=True)

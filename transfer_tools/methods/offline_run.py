@@ -8,9 +8,9 @@ from typing import Any, Callable
 
 from keeper_agents.representations import load_representation, make_representation
 from keepaway_sim import TaskConfig
-from transfer_tools.experience import ExperienceTable
+from transfer_tools.experience.table import ExperienceTable
 from keepaway_sim.validation import check_number
-from transfer_tools.methods import get_method
+from transfer_tools.methods.registry import get_method
 
 
 @dataclass(frozen=True)
@@ -18,7 +18,7 @@ class TransferSpec:
     """What to transfer into: the method, the target and their parameters."""
 
     method: str = "value_to_value"
-    """transfer method (transfer_tools.methods.METHODS)"""
+    """transfer method (transfer_tools.methods.registry.METHODS)"""
     target: str = "rbf"
     """target representation name"""
     target_params: dict = field(default_factory=dict)

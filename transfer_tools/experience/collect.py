@@ -13,7 +13,7 @@ import numpy as np
 from keeper_agents.representations.base import Representation
 from keeper_agents.smdp_keeper import SmdpKeeper
 from keepaway_sim import KeepawayGame, TaskConfig, make_policy
-from transfer_tools.experience import ExperienceTable
+from transfer_tools.experience.table import ExperienceTable
 
 CYCLE_NS = 100_000_000  # one 100 ms cycle
 

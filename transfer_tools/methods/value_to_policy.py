@@ -14,9 +14,9 @@ import numpy as np
 
 from keeper_agents.representations.neat_policy import NeatPolicy
 from transfer_tools.errors import TransferError
-from transfer_tools.experience import ExperienceTable
-from transfer_tools.result import Progress, TransferResult
-from transfer_tools.value_fit import split_rows
+from transfer_tools.experience.table import ExperienceTable
+from transfer_tools.methods.result import Progress, TransferResult
+from transfer_tools.methods.value_fit import split_rows
 
 
 @dataclass(frozen=True)

@@ -11,15 +11,15 @@ from typing import Any, Callable, ClassVar
 import numpy as np
 
 from keeper_agents.representations.base import ValueRepresentation, resolve_params
-from transfer_tools import complexification as cx
+from transfer_tools.methods import complexification as cx
 from transfer_tools.errors import TransferError
-from transfer_tools.experience import ExperienceTable
-from transfer_tools.policy_to_policy import PolicyToPolicyParams, policy_to_policy
-from transfer_tools.policy_to_value import PolicyToValueParams, policy_to_value
-from transfer_tools.result import Progress, TransferResult
-from transfer_tools.task_transfer import TaskTransferParams, task_transfer
-from transfer_tools.value_to_policy import ValueToPolicyParams, value_to_policy
-from transfer_tools.value_to_value import ValueToValueParams, value_to_value
+from transfer_tools.experience.table import ExperienceTable
+from transfer_tools.methods.policy_to_policy import PolicyToPolicyParams, policy_to_policy
+from transfer_tools.methods.policy_to_value import PolicyToValueParams, policy_to_value
+from transfer_tools.methods.result import Progress, TransferResult
+from transfer_tools.methods.task_transfer import TaskTransferParams, task_transfer
+from transfer_tools.methods.value_to_policy import ValueToPolicyParams, value_to_policy
+from transfer_tools.methods.value_to_value import ValueToValueParams, value_to_value
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,9 @@ from typing import ClassVar
 import numpy as np
 
 from transfer_tools.errors import TransferError
-from transfer_tools.experience import ExperienceTable
-from transfer_tools.result import Progress, TransferResult
-from transfer_tools.value_fit import examples_from_q, fit_value
+from transfer_tools.experience.table import ExperienceTable
+from transfer_tools.methods.result import Progress, TransferResult
+from transfer_tools.methods.value_fit import examples_from_q, fit_value
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,11 @@ from typing import ClassVar
 import numpy as np
 
 from keeper_agents.representations.neat_policy import NeatPolicy
-from transfer_tools.experience import ExperienceTable
-from transfer_tools.policy_to_value import return_examples
-from transfer_tools.result import Progress, TransferResult
-from transfer_tools.value_fit import agreement, fit_value, greedy_action, split_rows
-from transfer_tools.value_to_policy import action_examples, evolve_to_match
+from transfer_tools.experience.table import ExperienceTable
+from transfer_tools.methods.policy_to_value import return_examples
+from transfer_tools.methods.result import Progress, TransferResult
+from transfer_tools.methods.value_fit import agreement, fit_value, greedy_action, split_rows
+from transfer_tools.methods.value_to_policy import action_examples, evolve_to_match
 
 
 @dataclass(frozen=True)

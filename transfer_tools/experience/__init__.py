@@ -1,0 +1,1 @@
+"""Experience tuples: the table and its bag I/O, and collecting them by playing in-process."""

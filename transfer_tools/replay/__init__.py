@@ -1,0 +1,1 @@
+"""Replaying bags: the replay schedule and recorded episodes as renderer snapshots."""
