@@ -152,26 +152,17 @@ def node_name(cfg: OfflineConfig) -> str:
     return f"offline_{cfg.agents[0]}" if cfg.agents else "offline_keeper"
 
 
-def select_tuples(messages: list, cfg: OfflineConfig) -> list:
-    """The transfer CLI's filters, in its order: episode range, then the last N."""
-    if cfg.episodes is not None:
-        lo, hi = cfg.episodes
-        messages = [m for m in messages if lo <= m.episode <= hi]
-    if cfg.last is not None:
-        messages = messages[-cfg.last:]
-    return messages
-
-
 def train_offline(messages: list, cfg: OfflineConfig, say) -> tuple[Any, Path]:
     """Train the target from Experience messages exactly as `transfer` does; (result, path)."""
     from transfer_tools.errors import NoExperienceError
+    from transfer_tools.experience.filter import select_tuples
     from transfer_tools.experience.table import from_messages
     from transfer_tools.methods.offline_run import run_transfer
 
     origin = ", ".join(f"/keepaway/{a}/experience" for a in cfg.agents)
     if not messages:
         raise NoExperienceError(f"{origin}: no experience tuples received")
-    chosen = select_tuples(messages, cfg)
+    chosen = select_tuples(messages, cfg.episodes, cfg.last)
     if not chosen:
         raise NoExperienceError(f"{origin}: no experience tuples match episodes {cfg.episodes}")
     exp = from_messages(chosen, origin)

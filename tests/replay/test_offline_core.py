@@ -5,13 +5,12 @@ import numpy as np
 import pytest
 
 from keeper_agents.ros.offline_keeper import (
-    OfflineConfig, missing_tuples, select_tuples, train_offline,
+    OfflineConfig, missing_tuples, train_offline,
 )
 from transfer_tools.bag import BagReader
 from transfer_tools.cli.collect import main as collect_main
 from transfer_tools.cli.transfer import main as transfer_main
 from transfer_tools.errors import NoExperienceError
-from transfer_tools.experience.table import read_experience
 
 
 @pytest.fixture(scope="module")
@@ -24,14 +23,6 @@ def bag(tmp_path_factory):
 
 def tuples(bag, agent="keeper_2"):
     return [m.message for m in BagReader(bag).messages(f"/keepaway/{agent}/experience")]
-
-
-def test_filters_select_what_read_experience_selects(bag):
-    cfg = OfflineConfig(agents=("keeper_2",), episodes=(2, 9), last=25)
-    chosen = select_tuples(tuples(bag), cfg)
-    table = read_experience(bag, "keeper_2", (2, 9), 25)
-    assert len(chosen) == len(table) == 25
-    assert [(m.episode, m.cycle) for m in chosen] == list(zip(table.episode, table.cycle))
 
 
 def test_training_equals_the_transfer_cli(bag, tmp_path):

@@ -17,6 +17,7 @@ import numpy as np
 
 from transfer_tools.bag import BagReader, BagWriter
 from transfer_tools.errors import NoExperienceError, TransferError
+from transfer_tools.experience.filter import select_tuples
 
 EXPERIENCE_TYPE = "keepaway_msgs/msg/Experience"
 TOPIC_RE = re.compile(r"^/keepaway/([^/]+)/experience$")
@@ -239,14 +240,8 @@ def read_experience(path: str | os.PathLike, agents: Iterable[str] | str | None 
     if missing:
         raise NoExperienceError(f"{path}: no experience of agent(s) {missing}; "
                                 f"agents: {sorted(found)}")
-    msgs = [m.message for m in reader.messages([found[a] for a in wanted])]
-    if episodes is not None:
-        lo, hi = episodes
-        msgs = [m for m in msgs if lo <= m.episode <= hi]
-    if last is not None:
-        if last < 1:
-            raise TransferError(f"last must be >= 1, got {last}")
-        msgs = msgs[-int(last):]
+    msgs = select_tuples([m.message for m in reader.messages([found[a] for a in wanted])],
+                         episodes, last)
     if not msgs:
         raise NoExperienceError(f"{path}: no experience tuples match agents {wanted}, "
                                 f"episodes {episodes}")
