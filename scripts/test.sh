@@ -43,4 +43,5 @@ cd "$ROOT"
 # The files run on KEEPAWAY_TEST_WORKERS pytest-xdist workers (default 4: a ROS test mostly waits
 # on its nodes, so four keep two cores busy), each file on one worker so that its module fixtures
 # (a graph of nodes, test hosts) start once. KEEPAWAY_TEST_WORKERS=0: one process, in order.
-exec "$VENV/bin/python" -m pytest -n "${KEEPAWAY_TEST_WORKERS:-4}" --dist loadfile "$@"
+# --durations: the slowest tests, printed at the end, to keep the suite within its budget.
+exec "$VENV/bin/python" -m pytest -n "${KEEPAWAY_TEST_WORKERS:-4}" --dist loadfile --durations=25 "$@"
