@@ -18,10 +18,11 @@ from typing import Any, Callable
 import numpy as np
 
 from keeper_agents.representations import load_representation, make_representation
-from keeper_agents.representations.base import Representation, resolve_params
+from keeper_agents.representations.base import Representation
 from keeper_agents.representations.registry import representation_class
 from keeper_agents.smdp_keeper import SmdpKeeper
 from keepaway_sim.outputs import atomic_write_text
+from keepaway_sim.typed import resolve_params
 from keepaway_sim.validation import check_number
 
 CYCLES_PER_HOUR = 36_000  # 100 ms cycles

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import os
-import types
-import typing
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from pathlib import Path
@@ -19,6 +17,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from keeper_agents.checkpoint import write_checkpoint
+from keepaway_sim.typed import resolve_params
 from keepaway_sim.validation import check_number
 
 
@@ -35,73 +34,6 @@ def task_from_dict(d: Mapping[str, Any]):
     except ImportError:  # package __init__ not exporting it (yet)
         from keepaway_sim.task import TaskConfig
     return TaskConfig(**d)
-
-
-def _coerce(value, hint):
-    """JSON round trips turn tuples into lists: turn them back where the field is a tuple."""
-    if isinstance(value, list) and "tuple" in str(hint):
-        return tuple(tuple(v) if isinstance(v, list) else v for v in value)
-    return value
-
-
-def _checked(value, hint, where: str, within: str, choices):
-    """A field's value checked against its type hint (numbers: finite and `within`)."""
-    origin = typing.get_origin(hint)
-    if origin in (typing.Union, types.UnionType):
-        args = typing.get_args(hint)
-        if value is None and type(None) in args:
-            return None
-        hint = next(a for a in args if a is not type(None))
-        origin = typing.get_origin(hint)
-    if origin is tuple:
-        if not isinstance(value, (tuple, list)):
-            raise ValueError(f"{where}: expected a list, got {type(value).__name__} {value!r}")
-        args = typing.get_args(hint)
-        items = [args[0]] * len(value) if len(args) == 2 and args[1] is Ellipsis else list(args)
-        if len(items) != len(value):
-            raise ValueError(f"{where}: expected {len(items)} values, got {len(value)}")
-        return tuple(_checked(v, h, f"{where}[{i}]", within, choices)
-                     for i, (v, h) in enumerate(zip(value, items)))
-    if hint in (int, float):
-        return check_number(value, where, within, integer=hint is int)
-    if hint is bool and not isinstance(value, bool):
-        raise ValueError(f"{where}: expected true or false, got {value!r}")
-    if hint is str:
-        if not isinstance(value, str):
-            raise ValueError(f"{where}: expected a string, got {type(value).__name__} {value!r}")
-        if choices is not None and value not in choices:
-            raise ValueError(f"{where}: must be one of {list(choices)}, got {value!r}")
-    return value
-
-
-def check_params(params_cls: type, values: Mapping[str, Any], where: str = "") -> dict:
-    """Every field of `values` checked against `params_cls`: numbers finite and inside the
-    class's `LIMITS` interval, strings among its `CHOICES`; ValueError names the field."""
-    hints = typing.get_type_hints(params_cls)
-    limits = getattr(params_cls, "LIMITS", {})
-    choices = getattr(params_cls, "CHOICES", {})
-    prefix = where or params_cls.__qualname__
-    return {k: _checked(_coerce(v, hints.get(k)), hints.get(k), f"{prefix}.{k}",
-                        limits.get(k, "(-inf, inf)"), choices.get(k))
-            for k, v in values.items()}
-
-
-def resolve_params(params_cls: type, params, where: str = "") -> Any:
-    """A checked Params instance from None, an instance, or a mapping (unknown keys, wrong
-    types, NaN/Inf and out-of-range numbers -> ValueError naming the field)."""
-    if params is None:
-        return params_cls()
-    if isinstance(params, params_cls):
-        params = {f.name: getattr(params, f.name) for f in dataclasses.fields(params_cls)}
-    elif not isinstance(params, Mapping):
-        raise TypeError(f"params must be a {params_cls.__name__} or a mapping, "
-                        f"not {type(params).__name__}")
-    fields = {f.name: f for f in dataclasses.fields(params_cls)}
-    unknown = sorted(set(params) - set(fields))
-    if unknown:
-        raise ValueError(f"unknown parameter(s) {unknown} for {params_cls.__qualname__}; "
-                         f"valid: {sorted(fields)}")
-    return params_cls(**check_params(params_cls, params, where))
 
 
 def params_to_dict(params) -> dict[str, Any]:

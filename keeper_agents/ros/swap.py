@@ -16,8 +16,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from keeper_agents.representations import load_representation, make_representation
-from keeper_agents.representations.base import ValueRepresentation, resolve_params
+from keeper_agents.representations.base import ValueRepresentation
 from keeper_agents.representations.registry import REGISTRY, representation_class
+from keepaway_sim.typed import resolve_params
 
 REGISTRY_NAMES = frozenset(iter(REGISTRY))  # the names only: iterating imports no plugin
 

@@ -7,7 +7,7 @@ import typing
 import pytest
 
 from keeper_agents.representations import REGISTRY, make_representation
-from keeper_agents.representations.base import resolve_params
+from keepaway_sim.typed import resolve_params
 from keepaway_sim import TaskConfig
 from keepaway_sim.validation import interval
 from transfer_tools.experiments import config as scenario_config

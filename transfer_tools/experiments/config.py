@@ -17,7 +17,7 @@ import yaml
 
 from keepaway_sim.outputs import safe_name
 from keepaway_sim.validation import check_number
-from transfer_tools.experiments.typed import build
+from keepaway_sim.typed import build
 
 SCENARIO_DIR = Path(__file__).parent / "scenarios"
 
@@ -177,7 +177,7 @@ def fixed_policies() -> list[str]:
 
 def _check_learner(spec: LearnerSpec, where: str, source: bool = False) -> None:
     from keeper_agents.representations import REGISTRY
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     from keepaway_sim import TaskConfig
     from keepaway_sim.params import check_physics_name
     try:
@@ -222,7 +222,7 @@ def _kind(representation: str) -> set[str]:
 
 
 def _check_arm(arm: ArmSpec, where: str) -> None:
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     _check_learner(arm.target, f"{where}.target")
     if arm.source is not None:
         _check_learner(arm.source, f"{where}.source", source=True)
@@ -367,7 +367,7 @@ def load(name_or_path: str | Path, quick: bool = False) -> Scenario:
 def to_dict(sc: Scenario) -> dict:
     """The resolved scenario as plain data (saved beside the results)."""
     from keeper_agents.representations import REGISTRY
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     d = dataclasses.asdict(sc)
     d.pop("quick", None)
     for arm in d["arms"]:

@@ -40,7 +40,7 @@ class TransferSpec:
 def check_spec(spec: TransferSpec) -> None:
     """ValueError naming the option (--method, --target, --target-params, --params, --seed) that
     is wrong, before any tuple is read."""
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     from keeper_agents.representations.registry import representation_class
     method = get_method(spec.method)
     resolve_params(representation_class(spec.target).Params, spec.target_params,

@@ -10,7 +10,8 @@ from typing import Any, Callable, ClassVar
 
 import numpy as np
 
-from keeper_agents.representations.base import ValueRepresentation, resolve_params
+from keeper_agents.representations.base import ValueRepresentation
+from keepaway_sim.typed import resolve_params
 from transfer_tools.methods import complexification as cx
 from transfer_tools.errors import TransferError
 from transfer_tools.experience.table import ExperienceTable
