@@ -72,7 +72,7 @@ def collect(sources: dict, n: int, seed: int) -> dict:
     out = {}
     for name, reps in sources.items():
         t0 = time.perf_counter()
-        res = play(task, reps, seed=seed, tuples=n, record=True, record_agents=["keeper_0"])
+        res = play(task, reps, seed=seed, rows=n, record=True, record_agents=["keeper_0"])
         out[name] = res.experience
         print(f"collected {len(res.experience)} tuples of {name} in "
               f"{time.perf_counter() - t0:.0f} s ({res.total_cycles / 36000:.2f} sim h)",

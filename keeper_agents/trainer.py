@@ -17,6 +17,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from keeper_agents.episode_driver import (CYCLES_PER_HOUR, Decide, Driven, EndEpisode,
+                                          KeeperTeam, drive)
 from keeper_agents.representations import load_representation, make_representation
 from keeper_agents.representations.base import Representation
 from keeper_agents.representations.registry import representation_class
@@ -25,7 +27,6 @@ from keepaway_sim.outputs import atomic_write_text
 from keepaway_sim.typed import resolve_params
 from keepaway_sim.validation import check_number
 
-CYCLES_PER_HOUR = 36_000  # 100 ms cycles
 CURVE_HEADER = ("sim_hours", "episode", "hold_time_s", "wall_s")
 
 
@@ -137,37 +138,25 @@ class CurveWriter:
         os.replace(self._tmp, self._path)
 
 
-def run_game(task, seed: int, noise: bool, hours: float,
-             choose: Callable[[int, np.ndarray, int], int],
-             episode_end: Callable[[Any, int], None],
+def run_game(task, seed: int, noise: bool, hours: float, choose: Decide,
+             episode_end: EndEpisode,
              on_episode: Callable[[float, int, float], None] | None = None,
              max_wall_s: float = 0.0):
-    """Drive one game for `hours` (or until max_wall_s at an episode end): choose(keeper, state,
-    reward) at decisions, episode_end(game, cycles) at ends; returns (end hours, holds, cycles)."""
+    """One game for `hours` (or until max_wall_s at an episode end) through the episode driver:
+    choose(keeper, state, reward) at decisions, episode_end(game, cycles) at ends,
+    on_episode(end hours, episode, hold s) after each; returns (end hours, holds, cycles)."""
     from keepaway_sim import KeepawayGame
     game = KeepawayGame(task, seed=seed, noise=noise)
-    target = int(round(hours * CYCLES_PER_HOUR))
-    ends: list[float] = []
-    holds: list[float] = []
-    total = 0
     deadline = time.perf_counter() + max_wall_s if max_wall_s > 0 else np.inf
-    while total < target:
-        due = game.deciding_keepers()
-        actions = {k: choose(k, game.state(k), game.reward_since_decision(k))
-                   for k in due} if due else None
-        res = game.step(actions)
-        total += 1
-        if res.done:
-            cycles = res.cycle
-            episode_end(game, cycles)
-            ends.append(total / CYCLES_PER_HOUR)
-            holds.append(0.1 * cycles)
-            if on_episode is not None:
-                on_episode(ends[-1], len(ends) - 1, holds[-1])
-            if time.perf_counter() > deadline:
-                break
-            game.reset()
-    return np.array(ends), np.array(holds), total
+
+    def after_episode(run: Driven) -> bool:
+        if on_episode is not None:
+            on_episode(run.end_cycles[-1] / CYCLES_PER_HOUR, len(run.durations) - 1,
+                       0.1 * run.durations[-1])
+        return time.perf_counter() > deadline
+
+    run = drive(game, choose, episode_end, int(round(hours * CYCLES_PER_HOUR)), after_episode)
+    return run.end_hours, run.hold_time_s, run.total_cycles
 
 
 class _Progress:
@@ -213,8 +202,8 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
             raise ValueError("population_parallel: trains neat representations only (not "
                              f"{reps[0].name}, not with evaluate)")
     n = task.n_keepers
-    keepers = [SmdpKeeper(reps[0] if cfg.shared else reps[k], learning=not cfg.evaluate)
-               for k in range(n)]
+    team = KeeperTeam([SmdpKeeper(reps[0] if cfg.shared else reps[k], learning=not cfg.evaluate)
+                       for k in range(n)], cfg.shared)
     if cfg.evaluate:
         for r in reps:
             r.explore = False
@@ -229,14 +218,6 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
         writer = CurveWriter(out / "curve.csv")
     bar = _Progress(cfg.hours, f"{cfg.representation} {cfg.task} seed {cfg.seed}", progress)
     next_ckpt = [cfg.checkpoint_every_hours or np.inf]
-
-    def choose(k, state, reward):
-        return keepers[k].decide(state, reward)
-
-    def episode_end(game, cycles):
-        for k, keeper in enumerate(keepers):
-            keeper.end_episode(game.reward_since_decision(k), cycles,
-                               notify=not cfg.shared or k == 0)
 
     def on_episode(hours, episode, hold):
         if after_episode is not None:
@@ -259,8 +240,8 @@ def train(cfg: TrainConfig, out_dir: str | Path | None = None, progress: bool = 
                                     after_generation=after_episode, on_episode=on_episode_rows)
             ends, holds, total = res.sim_hours, res.hold_time_s, res.total_cycles
         else:
-            ends, holds, total = run_game(task, cfg.seed, cfg.noise, cfg.hours, choose,
-                                          episode_end, on_episode, cfg.max_wall_s)
+            ends, holds, total = run_game(task, cfg.seed, cfg.noise, cfg.hours, team.decide,
+                                          team.end_episode, on_episode, cfg.max_wall_s)
     finally:
         bar.close()
         if writer is not None:

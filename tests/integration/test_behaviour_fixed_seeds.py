@@ -79,7 +79,7 @@ def test_neat_shared_generations_curve():
 def test_hand_coded_collect():
     from transfer_tools.experience.collect import FixedPolicy, play
     task = TaskConfig()
-    res = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=4, tuples=150, record=True)
+    res = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=4, rows=150, record=True)
     check("hand_coded_collect", digest(res.hold_time_s, np.array([res.total_cycles])) +
           table_digest(res.experience), res.hold_time_s[:5])
 
@@ -92,7 +92,7 @@ def test_cmac_collect_and_bag(cmac_run, tmp_path):
     reps = cmac_run.representations
     for r in reps:
         r.explore = False
-    res = play(task, reps, seed=5, tuples=200, record=True, record_agents=["keeper_0",
+    res = play(task, reps, seed=5, rows=200, record=True, record_agents=["keeper_0",
                                                                           "keeper_2"])
     check("cmac_collect", digest(res.hold_time_s, np.array([res.total_cycles])) +
           table_digest(res.experience), res.experience.q_chosen[:5])

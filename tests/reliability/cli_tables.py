@@ -322,7 +322,7 @@ def fixtures(tmp: Path) -> dict[str, str]:
     f["string_task"] = _altered_checkpoint(ckpt, tmp / "string_task.npz",
                                            lambda m: {**m, "task": "3v2"})
 
-    exp = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=0, tuples=30,
+    exp = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=0, rows=30,
                record=True).experience
     write_experience(tmp / "exp.mcap", exp)
     f["bag"] = str(tmp / "exp.mcap")

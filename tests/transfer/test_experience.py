@@ -20,7 +20,7 @@ TUPLES = 600  # enough for a dozen whole episodes of hand-coded keepers (UT skil
 @pytest.fixture(scope="module")
 def played() -> ExperienceTable:
     task = TaskConfig()
-    result = play(task, [FixedPolicy(task, "hand_coded")], seed=3, tuples=TUPLES, record=True)
+    result = play(task, [FixedPolicy(task, "hand_coded")], seed=3, rows=TUPLES, record=True)
     return result.experience
 
 
@@ -38,7 +38,7 @@ def test_round_trip_keeps_q_values(tmp_path):
     from keeper_agents.representations import make_representation
     task = TaskConfig()
     rep = make_representation("cmac", task, {"n_tilings": 4, "table_size": 4096}, seed=1)
-    table = play(task, [rep], seed=2, tuples=120, record=True, learning=True).experience
+    table = play(task, [rep], seed=2, rows=120, record=True, learning=True).experience
     assert np.isfinite(table.q_values[table.decisions]).all()
     path = tmp_path / "q.mcap"
     write_experience(path, table)

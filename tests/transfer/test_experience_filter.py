@@ -41,7 +41,7 @@ def test_read_experience_uses_the_filter(tmp_path):
     from transfer_tools.experience.collect import FixedPolicy, play
     from transfer_tools.experience.table import read_experience, write_experience
     task = TaskConfig()
-    table = play(task, [FixedPolicy(task, "hand_coded")], seed=1, tuples=200,
+    table = play(task, [FixedPolicy(task, "hand_coded")], seed=1, rows=200,
                  record=True).experience
     write_experience(tmp_path / "exp", table)
     got = read_experience(tmp_path / "exp", "keeper_1", (2, 6), 15)

@@ -32,7 +32,8 @@ def parser() -> Parser:
     p.add_argument("--physics", default="v9",
                    help="physics preset: v9 or server19 (default %(default)s)")
     p.add_argument("--tuples", type=number("[1, 1e9]", integer=True), default=1000,
-                   help="experience tuples to record")
+                   help="experience tuples to record (one per decision plus one terminal "
+                        "tuple per recorded agent and episode)")
     p.add_argument("--agent", action="append", help="record only these agents (keeper_0, ...)")
     p.add_argument("--learn", action="store_true", help="keep learning while collecting")
     p.add_argument("--explore", action="store_true",
@@ -71,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         if unknown:
             raise ValueError(f"--agent {unknown[0]}: no such agent in {task.name}; valid: "
                              f"{agents}")
-        result = play(task, reps, seed=args.seed, tuples=args.tuples, learning=args.learn,
+        result = play(task, reps, seed=args.seed, rows=args.tuples, learning=args.learn,
                       record=True, record_agents=args.agent)
         if len(result.experience) == 0:
             raise ValueError(f"no experience recorded for agents {args.agent}")

@@ -10,6 +10,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from keeper_agents.episode_driver import Driven, KeeperTeam, drive
 from keeper_agents.representations.base import Representation
 from keeper_agents.smdp_keeper import SmdpKeeper
 from keepaway_sim import KeepawayGame, TaskConfig, make_policy
@@ -89,16 +90,20 @@ class PlayResult:
 
 
 def play(task: TaskConfig, representations: list[Representation], seed: int = 0,
-         episodes: int | None = None, tuples: int | None = None, learning: bool = False,
+         episodes: int | None = None, rows: int | None = None, learning: bool = False,
          record: bool = False, record_agents: list[str] | None = None,
          noise: bool = True, max_cycles: int = 10_000_000) -> PlayResult:
-    """Play until `episodes` episodes or (at an episode end) `tuples` recorded tuples.
+    """Play until `episodes` episodes, or until the first episode end with at least `rows`
+    experience rows recorded (then the last `rows` are kept).
 
-    One representation per keeper, or a single one shared by all; `learning` turns on the
-    on-line updates; `record` keeps every keeper's (or `record_agents`') experience tuples.
+    A row is one experience tuple as the recorder writes it: one per decision plus one terminal
+    row per recorded agent and episode (ExperienceTable.decisions tells them apart), so `rows`
+    rows hold fewer than `rows` decisions. One representation per keeper, or a single one shared
+    by all; `learning` turns on the on-line updates; `record` keeps every keeper's (or
+    `record_agents`') experience. The keepers act through keeper_agents.episode_driver.
     """
-    if episodes is None and tuples is None:
-        raise ValueError("play needs episodes or tuples")
+    if episodes is None and rows is None:
+        raise ValueError("play needs episodes or rows")
     n = task.n_keepers
     if len(representations) not in (1, n):
         raise ValueError(f"need 1 or {n} representations, got {len(representations)}")
@@ -117,30 +122,18 @@ def play(task: TaskConfig, representations: list[Representation], seed: int = 0,
             keeper.on_experience = recorder.hook(game, agent,
                                                  lambda kp=keeper: kp.representation.name)
         keepers.append(keeper)
-    shared = len(representations) == 1
-    holds: list[float] = []
-    total = 0
-    while total < max_cycles:
-        due = game.deciding_keepers()
-        actions = {k: keepers[k].decide(game.state(k), game.reward_since_decision(k))
-                   for k in due}
-        res = game.step(actions)
-        total += 1
-        if not res.done:
-            continue
-        for k, keeper in enumerate(keepers):
-            keeper.end_episode(game.reward_since_decision(k), res.cycle,
-                               notify=not shared or k == 0)
-        holds.append(0.1 * res.cycle)
-        if episodes is not None and len(holds) >= episodes:
-            break
-        if tuples is not None and recorder is not None and len(recorder.rows) >= tuples:
-            break
-        game.reset()
+    team = KeeperTeam(keepers, shared=len(representations) == 1)
+
+    def enough(run: Driven) -> bool:
+        if episodes is not None and len(run.durations) >= episodes:
+            return True
+        return rows is not None and recorder is not None and len(recorder.rows) >= rows
+
+    run = drive(game, team.decide, team.end_episode, max_cycles, enough)
     table = recorder.table() if recorder is not None else None
-    if table is not None and tuples is not None and len(table) > tuples:
-        table = table.select(np.arange(len(table) - tuples, len(table)))
-    return PlayResult(np.array(holds), table, total)
+    if table is not None and rows is not None and len(table) > rows:
+        table = table.select(np.arange(len(table) - rows, len(table)))
+    return PlayResult(run.hold_time_s, table, run.total_cycles)
 
 
 def hold_time(task: TaskConfig, representations: list[Representation], episodes: int,

@@ -66,7 +66,8 @@ class CollectSpec:
     """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     tuples: int
-    """decision tuples to keep (the last ones recorded)"""
+    """experience tuples to keep, the last ones recorded: one per decision plus one terminal
+    tuple per recorded keeper and episode (the trial reports both counts)"""
     learning: bool = False
     """keep learning and exploring while recording (the last tuples of training); else greedy"""
     keepers: list | None = None

@@ -127,7 +127,7 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
             r.explore = c.learning
         agents = None if c.keepers is None else [f"keeper_{k}" for k in c.keepers]
         t1 = time.perf_counter()
-        res = play(_task(arm.source), sources, seed=derive_seed(seed, 3), tuples=c.tuples,
+        res = play(_task(arm.source), sources, seed=derive_seed(seed, 3), rows=c.tuples,
                    learning=c.learning, record=True, record_agents=agents,
                    noise=arm.source.noise)
         experience = res.experience
