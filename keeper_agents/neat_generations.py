@@ -12,12 +12,14 @@ its last one ends; those cycles are not training time.
 
 from __future__ import annotations
 
+import sys
 import time
 from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
 
+from keeper_agents.episode_driver import drive
 from keeper_agents.representations.neat_policy import CYCLE_S, NeatPolicy
 
 CYCLES_PER_HOUR = 36_000
@@ -115,17 +117,15 @@ def _play_serial(task, nets, scales, seed: tuple, episodes: int, noise: bool):
     cycles: list[list[int]] = []
     stepped = 0
     for j, keeper_nets in enumerate(nets):
+        if episodes < 1:
+            cycles.append([])
+            continue
         game = KeepawayGame(task, seed=(*seed, j), noise=noise)
-        mine: list[int] = []
-        while len(mine) < episodes:
-            actions = {k: _act(keeper_nets[k], game.state(k), scales[k])
-                       for k in game.deciding_keepers()}
-            res = game.step(actions or None)
-            stepped += 1
-            if res.done:
-                mine.append(int(res.cycle))
-                game.reset()
-        cycles.append(mine)
+        run = drive(game, lambda k, state, _reward, n=keeper_nets: _act(n[k], state, scales[k]),
+                    lambda _game, _cycles: None, sys.maxsize,
+                    lambda r: len(r.durations) >= episodes)
+        stepped += run.total_cycles
+        cycles.append([int(c) for c in run.durations])
     return cycles, stepped
 
 
