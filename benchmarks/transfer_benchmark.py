@@ -18,8 +18,8 @@ from keepaway_sim import TaskConfig
 from keepaway_sim.curve_stats import sample_mean_ci
 from keeper_agents.representations import make_representation
 from keeper_agents.trainer import TrainConfig, train
-from transfer_tools.methods import transfer
-from transfer_tools.play import FixedPolicy, hold_time, play
+from transfer_tools.methods.registry import transfer
+from transfer_tools.experience.collect import FixedPolicy, hold_time, play
 
 
 @dataclass
@@ -72,7 +72,7 @@ def collect(sources: dict, n: int, seed: int) -> dict:
     out = {}
     for name, reps in sources.items():
         t0 = time.perf_counter()
-        res = play(task, reps, seed=seed, tuples=n, record=True, record_agents=["keeper_0"])
+        res = play(task, reps, seed=seed, rows=n, record=True, record_agents=["keeper_0"])
         out[name] = res.experience
         print(f"collected {len(res.experience)} tuples of {name} in "
               f"{time.perf_counter() - t0:.0f} s ({res.total_cycles / 36000:.2f} sim h)",

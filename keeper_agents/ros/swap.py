@@ -1,10 +1,11 @@
 """Swap requests: validate at once (a bad request changes nothing), prepare in the background.
 
-Methods: `fresh` (new representation), `checkpoint` (load source_path), and every transfer
-method of transfer_tools.methods (`complexify`, alias `complexification`, from the keeper's
-current representation; `value_to_value`, `policy_to_value`, ... from the experience recorded
-in the bag source_path). `check_request` raises ValueError with the reason; `prepare` builds. Both may import a
-plugin (torch for nn): keepers run them off the decision thread; `check_name` never imports one.
+Methods: `fresh` (new representation), `checkpoint` (load source_path), and every transfer method
+of transfer_tools.methods.registry (`complexify`, alias `complexification`, from the keeper's
+current representation; `value_to_value`, `policy_to_value`, ... from the experience recorded in
+the bag source_path). `check_request` raises ValueError with the reason; `prepare` builds. Both may
+import a plugin (torch for nn): keepers run them off the decision thread; `check_name` never
+imports one.
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from keeper_agents.representations import load_representation, make_representation
-from keeper_agents.representations.base import ValueRepresentation, resolve_params
+from keeper_agents.representations.base import ValueRepresentation
 from keeper_agents.representations.registry import REGISTRY, representation_class
+from keepaway_sim.typed import resolve_params
 
 REGISTRY_NAMES = frozenset(iter(REGISTRY))  # the names only: iterating imports no plugin
 
@@ -28,7 +30,7 @@ ALIASES = {"complexification": "complexify"}
 def transfer_methods() -> dict:
     """transfer_tools' registered methods (empty if that package is not installed)."""
     try:
-        from transfer_tools.methods import METHODS
+        from transfer_tools.methods.registry import METHODS
     except ImportError:
         return {}
     return METHODS
@@ -108,6 +110,6 @@ def prepare(plan: SwapPlan, task, seed: int, current=None, agent: str | None = N
     target = make_representation(plan.representation, task, plan.params, seed)
     if plan.method == FRESH:
         return target
-    from transfer_tools.experience import read_experience
+    from transfer_tools.experience.table import read_experience
     experience = read_experience(plan.source_path, agent) if plan.source_path else None
     return transfer_methods()[plan.method].run(target, experience, current).target

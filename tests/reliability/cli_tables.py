@@ -291,9 +291,9 @@ def fixtures(tmp: Path) -> dict[str, str]:
     from keeper_agents.trainer import TrainConfig, train
     from keepaway_sim import TaskConfig
     from transfer_tools.bag import BagWriter
-    from transfer_tools.experience import (EXPERIENCE_TYPE, experience_topic, to_messages,
+    from transfer_tools.experience.table import (EXPERIENCE_TYPE, experience_topic, to_messages,
                                            write_experience)
-    from transfer_tools.play import FixedPolicy, play
+    from transfer_tools.experience.collect import FixedPolicy, play
 
     tmp.mkdir(parents=True, exist_ok=True)
     task = TaskConfig()
@@ -322,7 +322,7 @@ def fixtures(tmp: Path) -> dict[str, str]:
     f["string_task"] = _altered_checkpoint(ckpt, tmp / "string_task.npz",
                                            lambda m: {**m, "task": "3v2"})
 
-    exp = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=0, tuples=30,
+    exp = play(task, [FixedPolicy(task, "hand_coded", 0)], seed=0, rows=30,
                record=True).experience
     write_experience(tmp / "exp.mcap", exp)
     f["bag"] = str(tmp / "exp.mcap")

@@ -17,7 +17,7 @@ import yaml
 
 from keepaway_sim.outputs import safe_name
 from keepaway_sim.validation import check_number
-from transfer_tools.experiments.typed import build
+from keepaway_sim.typed import build
 
 SCENARIO_DIR = Path(__file__).parent / "scenarios"
 
@@ -25,8 +25,8 @@ TASK_METHODS = ("task", "task_and_representation")  # source and target tasks di
 
 
 def transfer_methods() -> dict:
-    """The registered transfer methods (transfer_tools.methods.METHODS), by name."""
-    from transfer_tools.methods import METHODS
+    """The registered transfer methods (transfer_tools.methods.registry.METHODS), by name."""
+    from transfer_tools.methods.registry import METHODS
     return METHODS
 
 
@@ -66,7 +66,8 @@ class CollectSpec:
     """allowed interval of each numeric field (keepaway_sim.validation)"""
 
     tuples: int
-    """decision tuples to keep (the last ones recorded)"""
+    """experience tuples to keep, the last ones recorded: one per decision plus one terminal
+    tuple per recorded keeper and episode (the trial reports both counts)"""
     learning: bool = False
     """keep learning and exploring while recording (the last tuples of training); else greedy"""
     keepers: list | None = None
@@ -86,7 +87,7 @@ class ArmSpec:
     collect: CollectSpec | None = None
     """experience recorded from the source (ORT methods)"""
     method: str | None = None
-    """transfer method name (transfer_tools.methods.METHODS); None = no transfer"""
+    """transfer method name (transfer_tools.methods.registry.METHODS); None = no transfer"""
     method_params: dict = field(default_factory=dict)
     """method parameters (the method's params dataclass; unknown keys are rejected)"""
 
@@ -111,7 +112,8 @@ class Claim:
     text: str
     """the claim as the paper states it"""
     metric: str
-    """starts_higher | better_until_h | threshold_total_h | threshold_target_h | final_not_worse"""
+    """starts_higher | better_until_h | threshold_total_h | threshold_target_h | final_not_worse |
+    baseline_threshold_h | best_block_s (transfer_tools.experiments.verdicts)"""
     comparison: int = 0
     """index into comparisons"""
     paper: float | None = None
@@ -164,7 +166,7 @@ class Scenario:
 
 
 METRICS = ("starts_higher", "better_until_h", "threshold_total_h", "threshold_target_h",
-           "final_not_worse")
+           "final_not_worse", "baseline_threshold_h", "best_block_s")
 
 
 # semantic checks ----------------------------------------------------------------------------
@@ -176,7 +178,7 @@ def fixed_policies() -> list[str]:
 
 def _check_learner(spec: LearnerSpec, where: str, source: bool = False) -> None:
     from keeper_agents.representations import REGISTRY
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     from keepaway_sim import TaskConfig
     from keepaway_sim.params import check_physics_name
     try:
@@ -221,7 +223,7 @@ def _kind(representation: str) -> set[str]:
 
 
 def _check_arm(arm: ArmSpec, where: str) -> None:
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     _check_learner(arm.target, f"{where}.target")
     if arm.source is not None:
         _check_learner(arm.source, f"{where}.source", source=True)
@@ -304,7 +306,8 @@ def validate(sc: Scenario) -> Scenario:
         if not 0 <= claim.comparison < len(sc.comparisons):
             raise ValueError(f"{sc.name}.claims[{i}].comparison: index out of range "
                              f"0..{len(sc.comparisons) - 1}")
-        if claim.metric.startswith("threshold") and sc.threshold_s is None:
+        if ((claim.metric.startswith("threshold") or claim.metric == "baseline_threshold_h")
+                and sc.threshold_s is None):
             raise ValueError(f"{sc.name}.threshold_s: claim {i} ({claim.metric}) needs it")
     return sc
 
@@ -365,7 +368,7 @@ def load(name_or_path: str | Path, quick: bool = False) -> Scenario:
 def to_dict(sc: Scenario) -> dict:
     """The resolved scenario as plain data (saved beside the results)."""
     from keeper_agents.representations import REGISTRY
-    from keeper_agents.representations.base import resolve_params
+    from keepaway_sim.typed import resolve_params
     d = dataclasses.asdict(sc)
     d.pop("quick", None)
     for arm in d["arms"]:
