@@ -200,7 +200,9 @@ class KeepawayParams:
     predictCommandToMoveToPos send a backward dash, which server 19 (min_dash_power 0) turns
     into nothing, and with every velocity zero no noise moves anyone again (server19, always
     hold, perception "server": one of 16 games of seed 0 within 1,700 cycles; the real
-    server's episodes end, so something there breaks the tie that is not modelled here)."""
+    server's episodes end). With wm_localisation (the holder's neck angle from the flags, its
+    turns no longer repeating) the frozen games of seeds 0 and 2 play on, but an episode can
+    still last minutes (docs/benchmarks.md, Fidelity), so it stays True."""
     wm_collision: bool = True
     """World models (perception "server"/"exact") detect the agent's own collisions as the UT
     players do (WorldModel::updateAgentAndBallAfterSense): when sense_body's speed is (near) zero

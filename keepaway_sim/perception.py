@@ -525,13 +525,21 @@ def check_particles(wl, count, fqd, fux, fuy, flo, fhi):
 @njit(cache=True)
 def angle_with_pos(x, y, fdeg):
     """calculateAngleAgentWithPos: the mean (by cos, sin) over the flags of the direction from
-    (x, y) to the flag minus its perceived relative direction (radians)."""
+    (x, y) to the flag minus its perceived relative direction (radians); cos and sin of each
+    difference from the offset and the whole-degree tables (the same values, no atan2)."""
     cx = 0.0
     sx = 0.0
     for f in range(N_FLAGS):
-        a = math.atan2(FLAGS[f, 1] - y, FLAGS[f, 0] - x) - fdeg[f] * DEG
-        cx += math.cos(a)
-        sx += math.sin(a)
+        dx = FLAGS[f, 0] - x
+        dy = FLAGS[f, 1] - y
+        q = int(fdeg[f]) % 360
+        r = math.sqrt(dx * dx + dy * dy)
+        if r == 0.0:  # atan2(0, 0) = 0
+            cx += COS_DEG[q]
+            sx -= SIN_DEG[q]
+            continue
+        cx += (dx * COS_DEG[q] + dy * SIN_DEG[q]) / r
+        sx += (dy * COS_DEG[q] - dx * SIN_DEG[q]) / r
     return math.atan2(sx / N_FLAGS, cx / N_FLAGS)
 
 
@@ -560,13 +568,23 @@ def _pos_with_2_flags(f1, f2, fqd, fdeg):
         return True, x1, y1
     x2 = mx - h * dy / d
     y2 = my + h * dx / d
-    aa = fdeg[f1] * DEG
-    ab = fdeg[f2] * DEG
-    e1 = abs(norm_angle((math.atan2(ay - y1, ax - x1) - aa) - (math.atan2(by - y1, bx - x1) - ab)))
-    e2 = abs(norm_angle((math.atan2(ay - y2, ax - x2) - aa) - (math.atan2(by - y2, bx - x2) - ab)))
-    if e1 < e2:
+    # err = |normalize((dir(A - p) - aA) - (dir(B - p) - aB))|, compared through its cosine
+    # (err1 < err2 <=> cos1 > cos2): the angle from B - p to A - p by dot and cross, less the
+    # whole-degree difference of the perceived directions
+    c = int(fdeg[f1] - fdeg[f2]) % 360
+    if _pair_cos(ax - x1, ay - y1, bx - x1, by - y1, c) > _pair_cos(ax - x2, ay - y2, bx - x2,
+                                                                     by - y2, c):
         return True, x1, y1
     return True, x2, y2
+
+
+@njit(cache=True)
+def _pair_cos(ux, uy, vx, vy, c):
+    """cos(dir(u) - dir(v) - c degrees), dir of a zero vector 0 (atan2(0, 0))."""
+    n = math.sqrt((ux * ux + uy * uy) * (vx * vx + vy * vy))
+    if n == 0.0:
+        return math.cos(math.atan2(uy, ux) - math.atan2(vy, vx) - c * DEG)
+    return ((vx * ux + vy * uy) * COS_DEG[c] + (vx * uy - vy * ux) * SIN_DEG[c]) / n
 
 
 @njit(cache=True)

@@ -417,3 +417,31 @@ def test_localisation_is_reproducible_for_a_seed_and_off_gives_the_true_position
     assert not np.array_equal(a, c)
     off, _ = run(21, False)
     assert not np.array_equal(a, off)
+
+
+def test_ut_takers_no_longer_freeze_the_game_with_the_localisation():
+    # server19, always hold, perception "server", the UT takers at a held ball: with the true
+    # own position (wm_localisation off) game 10 of seed 0 (run_episodes' game seed (0, 10))
+    # freezes for good after 26 episodes: every velocity zero, the takers' dash -100 clipped
+    # to nothing by min_dash_power 0, the holder's turns of a fraction of a degree repeating.
+    # With its neck angle from the flags the holder's turns differ from see to see and play
+    # goes on. A cycle cap, not a clock: 2,000 cycles are about 70 always-hold episodes.
+    task = TaskConfig(3, 2, 20.0, "server19")
+
+    def play(loc):
+        beh = KeepawayParams(perception="server", taker_rush_held_ball=False,
+                             wm_localisation=loc)
+        game = KeepawayGame(task, seed=(0, 10), behaviour=beh)
+        ends, longest = 0, 0
+        for _ in range(2000):
+            r = game.step({k: 0 for k in game.deciding_keepers()})
+            longest = max(longest, r.cycle)
+            if r.done:
+                ends += 1
+                game.reset()
+        return ends, longest
+
+    ends, longest = play(True)
+    assert ends >= 50 and longest < 500
+    ends, longest = play(False)  # the freeze
+    assert ends < 30 and longest > 1000

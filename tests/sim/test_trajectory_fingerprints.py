@@ -93,24 +93,24 @@ def fingerprint(case) -> str:
 # cases are unchanged from ae51e09.
 FINGERPRINTS = {
     'api-3v2-v9-full': '5a43724bf31353ea8a5140f8be57e793d2a32c934ca34ebba9fc38bb1d606879',
-    'api-3v2-v9-server': 'ae59a358cc6579320c94b2f6668ca477dd4f1c2f9efc050b30ac4fd89b63b57f',
+    'api-3v2-v9-server': 'e7377559b8a73e54775563f3595b93dae5ebc0a1c46b38e733b1e87137903aaf',
     'api-3v2-server19-full': '4bd823ee6ef6e206c5a32868e4eda30e98427c64898c986491fcbdcdaada244e',
-    'api-3v2-server19-server': 'f76b6d1802c9b4e40b3e0e41e07b7975ab510284b2cac263007f467fdb712308',
+    'api-3v2-server19-server': '316d010e25efd80c514f3f4231a4dcdbfc8d55c544cc3dfa99413fc6a359ecef',
     'api-4v3-v9-full': '9a92a592d649038482f6ab26b81309aec494b9092fc2ddd3995ed8660543d735',
-    'api-4v3-v9-server': '33fb4f70f2e6ecaf1d34a8142c7cfa6bea6aa4b5f649ee066a29bad5f1700371',
+    'api-4v3-v9-server': 'b2d42a9928d665cde50ee3ae96ba2fa046813b9d93e1190065386a63136d0cb2',
     'api-4v3-server19-full': '0d7b586b8f0484120a957529a44aee98491b4a0b400149ac4fe0938a5ecd96ba',
-    'api-4v3-server19-server': 'a898419f4cab9727dc2d25253a8fb17dbc9f47805f12d81a088e314d7e3625f4',
+    'api-4v3-server19-server': '2b38ad6920705bf8e59265cc61087ec002c34fefe03da76ce87f38cbbe16de26',
     'run-3v2-v9-full-hand': 'a1b6b2e674f8e688aa7ae556096855ef3156a00856fb77cc05b23c495b18aa29',
     'run-3v2-server19-server-random':
-        '699ea77aa3f8d1e0aeca4dc2d62cd8013b1328636bf0be63ef43e4729ce11fb9',
-    'run-5v4-v9-server-hand': '5fb8e8a76ebec1df25c90e482a3efa44e18f42661b593733dc8ab90751904d74',
+        'c6275fc10c89eafc177a39ca9a8a545bfb82cfca3da4e0281df19e848f891b5f',
+    'run-5v4-v9-server-hand': '1af1bb36a5c740f4fe00ab1b19ab44bda1d99d9f7b17aa86d7149db312fa9ecc',
     'run-5v4-server19-full-hold':
         '5e283a4c1166d4bdb78eae9c14a00b5ab58a04c379e4bbfd9f0eee0b6f67c8ae',
-    'step-4v3-server19-server': '12486aadc7b8b9132d825abec19d30996a1f127510d61979de54d12709b5a401',
+    'step-4v3-server19-server': '59e42cdb48b683469a51e6eb2e9346aebb481dba899b9dfa6faff20511760220',
     'api-3v2-v9-exact': '54457586c5611be1140a4d5b3a592e369a8648e779094629a8f27d5f7128a7e7',
     'api-3v2-v9-full-simple': '1ecba57b49049d915daaecf5792a27c4a03d305088f525c59fc0cfa34c7f9757',
     'api-4v3-server19-server-ut-switches':
-        '84729a0497f162b87db5959ae9558919e0d27b1818a8f021b28e334c9a84d109',
+        'c686e110830d84531b315932e90c1f4769669128bfe49bd2f082c73eabcd63af',
 }
 
 
