@@ -258,4 +258,7 @@ def test_report_collects_runs_and_keeps_hand_written_text(quick_runs, tmp_path):
         assert (tmp_path / "docs/img" / f"{name}_quick.png").read_bytes().startswith(PNG_MAGIC)
     assert text.count("not assessed (quick run)") == sum(
         len(load(n).claims) for n in scenario_names())
+    neat = text.split("### ort_value_policy")[1].split("###")[0]  # its quick variant: 3 episodes
+    assert "champion played greedily for 3 episodes (the paper: 1,000)" in neat
+    assert "champion played" not in text.split("### ort_task_transfer")[1].split("###")[0]
     assert report.main([str(tmp_path), "--out", str(doc)]) == 2  # not a finished run

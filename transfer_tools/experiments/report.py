@@ -72,6 +72,10 @@ def section(run: Path, img_dir: Path, doc_dir: Path) -> str:
                f"time {wall / 60:.1f} min on this 2-core machine "
                f"({len(logs)} invocation(s), workers {logs[-1]['workers']}; "
                f"trial time summed {summary.get('trial_wall_s_total', 0) / 60:.1f} min).")
+    if cfg.get("champion_episodes"):
+        out[-1] += (f" Curves of neat targets: each generation's champion played greedily for "
+                    f"{cfg['champion_episodes']} episodes (the paper: 1,000), placed at the "
+                    f"on-line training hours; those episodes are not training time.")
     out += ["", "| arm | source | collect | method | target | wall per trial |",
             "|---|---|---|---|---|---|"]
     for arm in cfg["arms"]:
