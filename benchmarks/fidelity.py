@@ -94,8 +94,8 @@ ABLATIONS = [
            keepaway={"perception": "full"}),
     Switch("world models: collision detection", "a collision goes unnoticed until the next see",
            keepaway={"wm_collision": False}),
-    Switch("world models: localisation from flags", "the true own position at each see",
-           keepaway={"wm_localisation": False}),
+    # no row for wm_localisation (the UT particle filter over the flags): off by default for
+    # its cost; measured on, with perception "server", in docs/benchmarks.md
     Switch("UT pass (kickTo)", "simplified pass kick", keepaway={"ut_pass": False}),
     Switch("UT holdBall", "simplified hold", keepaway={"ut_hold": False}),
     Switch("UT moveToPos (7 deg, negative dashes)", "simplified movement",

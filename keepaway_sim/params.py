@@ -211,7 +211,7 @@ class KeepawayParams:
     from the agent and its velocity multiplied by -0.1 (as the server does on a collision), and
     the agent's own position is the command's prediction. False: the collision goes unnoticed
     until the next see (the ball believed still rolling at pass speed through the receiver)."""
-    wm_localisation: bool = True
+    wm_localisation: bool = False
     """World models (perception "server") place the agent itself as the UT players do
     (WorldModel::calculateStateAgent): a particle filter of 100 positions over the 55 flags'
     quantised distances (quantize_step_l) and directions, moved by the sensed velocity,
@@ -220,7 +220,9 @@ class KeepawayParams:
     mean and the neck angle the flags' mean direction from it, so the belief jitters by
     centimetres from see to see even when nothing moves. False: the true position at each see
     and the true neck angle to a degree. No effect under "exact" (nothing quantised to
-    localise from) or "full"."""
+    localise from) or "full". Off by default: it moved no calibration mean beyond its
+    200-episode interval and costs about 8x the per-cycle time under "server" (docs/
+    benchmarks.md, "The UT localisation from the flags")."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

@@ -38,6 +38,8 @@ CASES = [
     ("api-3v2-v9-full-simple", 3, 2, "v9", "full", 13, "api", 1000, "simple"),
     ("api-4v3-server19-server-ut-switches", 4, 3, "server19", "server", 14, "api", 1000,
      "no_close_no_rush"),
+    ("api-3v2-server19-server-localisation", 3, 2, "server19", "server", 11, "api", 1500,
+     "localisation"),
 ]
 
 
@@ -45,6 +47,10 @@ def _behaviour(perception: str, switches: str) -> KeepawayParams:
     b = KeepawayParams(perception=perception)
     if switches == "simple":
         return simple_skills(b)
+    if switches == "localisation":
+        import dataclasses
+
+        return dataclasses.replace(b, wm_localisation=True)
     if switches == "no_close_no_rush":
         import dataclasses
 
@@ -87,30 +93,31 @@ def fingerprint(case) -> str:
     return h.hexdigest()
 
 
-# Recorded from fid at 78cf1e7 + the world models' localisation from the flags
-# (KeepawayParams.wm_localisation, on under perception "server": only the 8 "server" cases
-# changed; with it off every case gives the fingerprints of 78cf1e7); the "full" and "exact"
-# cases are unchanged from ae51e09.
+# Recorded at 78cf1e7 (the "full" and "exact" cases unchanged from ae51e09); the localisation
+# case from fid at 3ea6662 (KeepawayParams.wm_localisation on, the only case that turns it on:
+# it is off by default, and with it off every other case gives these fingerprints).
 FINGERPRINTS = {
     'api-3v2-v9-full': '5a43724bf31353ea8a5140f8be57e793d2a32c934ca34ebba9fc38bb1d606879',
-    'api-3v2-v9-server': 'e7377559b8a73e54775563f3595b93dae5ebc0a1c46b38e733b1e87137903aaf',
+    'api-3v2-v9-server': 'e5adfae3daeb5cd708340dbe7622f8353d7b0cc23666d78c0f48b45fa43d8f9a',
     'api-3v2-server19-full': '4bd823ee6ef6e206c5a32868e4eda30e98427c64898c986491fcbdcdaada244e',
-    'api-3v2-server19-server': '316d010e25efd80c514f3f4231a4dcdbfc8d55c544cc3dfa99413fc6a359ecef',
+    'api-3v2-server19-server': '1eebab1069c7bdc2668d64c75538a6d084d69375ac6ba6c7a935ff68b1cf5b29',
     'api-4v3-v9-full': '9a92a592d649038482f6ab26b81309aec494b9092fc2ddd3995ed8660543d735',
-    'api-4v3-v9-server': 'b2d42a9928d665cde50ee3ae96ba2fa046813b9d93e1190065386a63136d0cb2',
+    'api-4v3-v9-server': 'c632877d6e26c8d6e84506481ac33c7baa24727ef75ec4d5add88994d95332e7',
     'api-4v3-server19-full': '0d7b586b8f0484120a957529a44aee98491b4a0b400149ac4fe0938a5ecd96ba',
-    'api-4v3-server19-server': '2b38ad6920705bf8e59265cc61087ec002c34fefe03da76ce87f38cbbe16de26',
+    'api-4v3-server19-server': '7b74de04bd10cf8b616a328309a6d2768a5da6f5af57100d2cac5e987cfa8905',
     'run-3v2-v9-full-hand': 'a1b6b2e674f8e688aa7ae556096855ef3156a00856fb77cc05b23c495b18aa29',
     'run-3v2-server19-server-random':
-        'c6275fc10c89eafc177a39ca9a8a545bfb82cfca3da4e0281df19e848f891b5f',
-    'run-5v4-v9-server-hand': '1af1bb36a5c740f4fe00ab1b19ab44bda1d99d9f7b17aa86d7149db312fa9ecc',
+        'ccf3309f750fc241684e14964c0b1e61fd05c238dacd9eb2fc0a873842bd1193',
+    'run-5v4-v9-server-hand': '33124f741469574568c118919fdf48e0ac1777b32060a0fea495d7c704695615',
     'run-5v4-server19-full-hold':
         '5e283a4c1166d4bdb78eae9c14a00b5ab58a04c379e4bbfd9f0eee0b6f67c8ae',
-    'step-4v3-server19-server': '59e42cdb48b683469a51e6eb2e9346aebb481dba899b9dfa6faff20511760220',
+    'step-4v3-server19-server': 'e7f3a54441c63d1aa26df0f93429cf82a8318da061be5f89eadf72aa45e58b39',
     'api-3v2-v9-exact': '54457586c5611be1140a4d5b3a592e369a8648e779094629a8f27d5f7128a7e7',
     'api-3v2-v9-full-simple': '1ecba57b49049d915daaecf5792a27c4a03d305088f525c59fc0cfa34c7f9757',
     'api-4v3-server19-server-ut-switches':
-        'c686e110830d84531b315932e90c1f4769669128bfe49bd2f082c73eabcd63af',
+        '7838d81e580bddb71833baef27c0f9e222f4039703fb91f1f3fecfd5e8256e15',
+    'api-3v2-server19-server-localisation':
+        '316d010e25efd80c514f3f4231a4dcdbfc8d55c544cc3dfa99413fc6a359ecef',
 }
 
 
