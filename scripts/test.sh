@@ -42,6 +42,9 @@ cd "$ROOT"
 "$VENV/bin/python" -c "from keepaway_sim.kernel_cache import main; main()"
 # The files run on KEEPAWAY_TEST_WORKERS pytest-xdist workers (default 4: a ROS test mostly waits
 # on its nodes, so four keep two cores busy), each file on one worker so that its module fixtures
-# (a graph of nodes, test hosts) start once. KEEPAWAY_TEST_WORKERS=0: one process, in order.
+# (a graph of nodes, test hosts) start once, the longest files first (tests/conftest.py;
+# --no-loadscope-reorder: xdist would otherwise hand out the files with most tests first).
+# KEEPAWAY_TEST_WORKERS=0: one process, in order.
 # --durations: the slowest tests, printed at the end, to keep the suite within its budget.
-exec "$VENV/bin/python" -m pytest -n "${KEEPAWAY_TEST_WORKERS:-4}" --dist loadfile --durations=25 "$@"
+exec "$VENV/bin/python" -m pytest -n "${KEEPAWAY_TEST_WORKERS:-4}" --dist loadfile --no-loadscope-reorder \
+  --durations=25 "$@"

@@ -20,16 +20,21 @@ def pytest_sessionfinish(session, exitstatus):
 
 
 # Files that take longest go first, so that with pytest-xdist (scripts/test.sh runs the files on
-# several workers, each file on one) the run does not end waiting for one of them. Measured with
-# `--durations=0` (docs/benchmarks.md, "Tests"); order within a file is unchanged.
+# several workers, each file on one, in this order: --no-loadscope-reorder) the run does not end
+# waiting for one of them. Summed `--durations=0` per file (docs/benchmarks.md, "Test suite");
+# order within a file is unchanged.
 LONGEST_FIRST = (
-    "tests/nodes/test_faults.py", "tests/agents/test_learning.py",
-    "tests/experiments/test_experiment_runs.py", "tests/multihost/test_ray_across_hosts.py",
-    "tests/setup/test_ros2_run.py", "tests/conformance/test_launch.py",
-    "tests/nodes/test_bringup.py", "tests/multihost/test_ros_across_hosts.py",
-    "tests/nodes/test_kill_rejoin.py", "tests/nodes/test_learning_over_ros.py",
-    "tests/replay/test_replay_ros.py", "tests/reliability/test_cli_sweep.py",
-    "tests/conformance/", "tests/nodes/",
+    "tests/conformance/test_params.py", "tests/setup/test_ros2_run.py",
+    "tests/experiments/test_experiment_runs.py", "tests/nodes/test_faults.py",
+    "tests/replay/test_replay_ros.py", "tests/multihost/test_ray_across_hosts.py",
+    "tests/experiments/test_transfer_starts_higher.py", "tests/conformance/test_launch.py",
+    "tests/conformance/test_introspection.py", "tests/nodes/test_bringup.py",
+    "tests/nodes/test_recorder.py", "tests/conformance/test_services.py",
+    "tests/replay/test_recorded_episodes.py", "tests/multihost/test_ros_across_hosts.py",
+    "tests/agents/test_learning.py", "tests/nodes/test_kill_rejoin.py",
+    "tests/nodes/test_learning_over_ros.py", "tests/nodes/test_entry_points.py",
+    "tests/conformance/", "tests/nodes/", "tests/sim/test_perception.py", "tests/params/",
+    "tests/reliability/test_cli_sweep.py",
 )
 
 
