@@ -1,5 +1,6 @@
-"""End to end: every scenario's --quick variant, resuming an interrupted run, the Ray path, and
-a transfer arm that starts above its untrained target."""
+"""End to end: every scenario's --quick variant, resuming an interrupted run, the process pool
+and the Ray path. (A transfer arm above its untrained target: test_transfer_starts_higher.py,
+a file of its own so that pytest-xdist runs it beside this one.)"""
 
 import csv
 import json
@@ -19,6 +20,7 @@ from transfer_tools.experiments.runner import run
 pytestmark = pytest.mark.timeout(1800)
 
 RESUME = "ort_task_transfer"
+FIRST_TRIAL = 2  # jobs: trial 0 of each of RESUME's two arms (the runner's order: trial by trial)
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
@@ -31,8 +33,15 @@ def quick_runs(tmp_path_factory):
     return root, codes
 
 
-def trial_files(out: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.glob("trials/*/*.csv"))}
+def trial_files(out: Path, pattern: str = "*.csv") -> dict[str, bytes]:
+    return {str(p.relative_to(out)): p.read_bytes()
+            for p in sorted(out.glob(f"trials/*/{pattern}"))}
+
+
+def first_trial_files(out: Path) -> dict[str, bytes]:
+    files = trial_files(out, "trial_000.csv")
+    assert len(files) == FIRST_TRIAL, files.keys()
+    return files
 
 
 def strict_json(constant: str):
@@ -162,20 +171,24 @@ def test_baseline_longer_than_transfer_is_read_over_its_whole_run(tmp_path):
 
 
 def test_process_pool_gives_the_same_curves(quick_runs, tmp_path):
+    """The same small run (trial 0 of each arm, one job per worker) as the in-process one."""
     root, _ = quick_runs
     sc = load(RESUME, quick=True)
-    run(sc, tmp_path / "pool", quick=True, workers=2, progress=False)
-    assert trial_files(tmp_path / "pool") == trial_files(root / RESUME)
+    out = run(sc, tmp_path / "pool", quick=True, workers=2, limit=FIRST_TRIAL, progress=False)
+    assert out.ran == FIRST_TRIAL
+    assert trial_files(tmp_path / "pool") == first_trial_files(root / RESUME)
 
 
 @pytest.mark.slow
 def test_ray_local_gives_the_same_curves(quick_runs, tmp_path):
+    """The same small run on a local Ray cluster (its start-up is most of the cost)."""
     pytest.importorskip("ray")
     root, _ = quick_runs
     sc = load(RESUME, quick=True)
-    out = run(sc, tmp_path / "ray", quick=True, workers=2, ray_address="local", progress=False)
-    assert out.remaining == 0
-    assert trial_files(tmp_path / "ray") == trial_files(root / RESUME)
+    out = run(sc, tmp_path / "ray", quick=True, workers=2, ray_address="local",
+              limit=FIRST_TRIAL, progress=False)
+    assert (out.ran, out.remaining) == (FIRST_TRIAL, FIRST_TRIAL)
+    assert trial_files(tmp_path / "ray") == first_trial_files(root / RESUME)
 
 
 def test_missing_ray_is_one_clear_error(monkeypatch, tmp_path, capsys):
@@ -193,50 +206,21 @@ def test_missing_ray_is_one_clear_error(monkeypatch, tmp_path, capsys):
         "pip install -r requirements-ray.txt")
 
 
-USER_SCENARIO = """
-# A user's scenario in the shipped format: Algorithm 2c from the hand-coded benchmark keepers.
-name: hand_coded_to_rbf
-trials: 6
-block_hours: 0.05
-arms:
-  - name: hand_coded_to_rbf
-    source: {representation: hand_coded, hours: 0}   # a fixed policy: nothing to train
-    collect: {tuples: 3000}
-    method: policy_to_value
-    method_params: {passes: 6, factor: 0.5, holdout: 0.0}
-    target: {representation: rbf, hours: 0.05}
-  - name: rbf
-    target: {representation: rbf, hours: 0.05}
-comparisons:
-  - {transfer: hand_coded_to_rbf, baseline: rbf}
-claims:
-  - {text: "starts higher", metric: starts_higher}
-"""
-
-
-def test_transfer_from_a_good_source_starts_above_the_untrained_target(tmp_path):
-    """Robust on a small run only with a strong source: hand-coded keepers hold about twice as
-    long as untrained rbf keepers, and 2c passes that on (tiny learned sources do not)."""
-    path = tmp_path / "hand_coded_to_rbf.yaml"
-    path.write_text(USER_SCENARIO)
-    assert cli.main([str(path), "--workers", "1", "-q", "--out", str(tmp_path / "o")]) == 0
-    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
-    first = summary["comparisons"][0]["target"]
-    assert first["transfer_first_s"] > first["baseline_first_s"] + 1.5
-    assert first["first_block_p"] < 0.05
-    assert summary["claims"][0]["verdict"] == "agree"
-
-
 def test_partial_summary_uses_the_trials_finished_for_every_arm(quick_runs, tmp_path):
+    """Three trials planned; trials 0 and 1 finished (the 2-trial run's: the same jobs, see
+    the resume test) and trial 2 for the first arm only: the summary reads trials 0 and 1."""
+    import dataclasses
+    import shutil
     root, _ = quick_runs
     sc = load(RESUME, quick=True)
-    import dataclasses
     sc3 = dataclasses.replace(sc, trials=3)
     out = tmp_path / "partial"
-    first = run(sc3, out, quick=True, limit=5, progress=False, partial=True)
-    assert first.remaining == 1 and first.summary["partial"] is True
+    shutil.copytree(root / RESUME, out)
+    (out / "summary.json").unlink()
+    first = run(sc3, out, quick=True, limit=1, progress=False, partial=True)
+    assert (first.ran, first.skipped, first.remaining) == (1, 4, 1)
+    assert first.summary["partial"] is True
     assert first.summary["trials"] == 2 and first.summary["trials_planned"] == 3
-    # trials 0 and 1 are the same jobs as the 2-trial run's
     assert json.loads((out / "summary.json").read_text())["comparisons"] == json.loads(
         (root / RESUME / "summary.json").read_text())["comparisons"]
 

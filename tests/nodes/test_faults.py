@@ -129,11 +129,16 @@ def test_killed_keeper_rejoins_from_its_last_checkpoint(procs, tmp_path):
     wait_for(ckpt.is_file, 600, "keeper_2's first periodic checkpoint")
     subprocess.run(["kill", "-9", str(pid)], check=True)
     saved = weights_digest(load_representation(ckpt, TaskConfig()))
-    rest, _ = proc.communicate(timeout=900)
+    rejoined = f"keeper_2 acting with cmac from checkpoint {ckpt} (weights sha256 {saved})"
+    log = out / "logs" / "keeper_2.log"
+    # the restarted keeper says so once it plays: the rest of the half hour adds nothing
+    wait_for(lambda: rejoined in log.read_text() or proc.poll() is not None, 900,
+             "the restarted keeper_2 to play")
+    proc.send_signal(signal.SIGINT)
+    rest, _ = proc.communicate(timeout=300)
     summary = json.loads(rest.strip().splitlines()[-1])
     assert summary["restarts"]["keeper_2"] == 1
-    log = (out / "logs" / "keeper_2.log").read_text()
-    assert f"keeper_2 acting with cmac from checkpoint {ckpt} (weights sha256 {saved})" in log
+    assert rejoined in log.read_text()
 
 
 def test_bringup_shows_a_keepers_fatal_error_and_stops_restarting_it(procs, tmp_path):
