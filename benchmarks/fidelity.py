@@ -1,7 +1,7 @@
 """Fidelity: this simulator beside the real soccer server (issue 11's calibration numbers).
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
-                                   [--ut-takers] [--no-v9] [--no-ablation]
+                                   [--ut-takers] [--int-commands] [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
@@ -122,6 +122,8 @@ class Stats:
     p10: float
     p90: float
     out_pct: float
+    longest: float
+    """the longest episode (s): a game the takers freeze shows here first"""
 
     @classmethod
     def of(cls, cycles: np.ndarray, reasons: np.ndarray) -> "Stats":
@@ -129,7 +131,8 @@ class Stats:
         n = s.shape[0]
         mean, half, _ = sample_mean_ci(s)
         return cls(n, mean, half, float(np.median(s)), float(np.percentile(s, 10)),
-                   float(np.percentile(s, 90)), 100.0 * float(np.mean(reasons == L.END_BALL_OUT)))
+                   float(np.percentile(s, 90)), 100.0 * float(np.mean(reasons == L.END_BALL_OUT)),
+                   float(s.max()))
 
 
 BASE = {"perception": KeepawayParams().perception}
@@ -246,6 +249,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--ut-takers", action="store_true",
                    help="every row with KeepawayParams.taker_rush_held_ball False (the UT "
                         "takers intercept a held ball; can freeze a game under server19)")
+    p.add_argument("--int-commands", action="store_true",
+                   help="every row with KeepawayParams.ut_int_commands True (the UT players' "
+                        "whole-number command arguments)")
     p.add_argument("--no-v9", action="store_true", help="skip the v9 table")
     p.add_argument("--no-ablation", action="store_true")
     p.add_argument("--write", metavar="MARKDOWN", help="replace the fidelity section there")
@@ -256,11 +262,15 @@ def main(argv: list[str] | None = None) -> int:
     BASE["perception"] = args.perception
     if args.ut_takers:
         BASE["taker_rush_held_ball"] = False
+    if args.int_commands:
+        BASE["ut_int_commands"] = True
     t0 = time.perf_counter()
     out = []
     s19, full = server19_table(args.episodes, args.seed)
     out += ["#### `server19` preset beside the real server (3v2, 20 m)", "", *s19, ""]
     print("\n".join(out), flush=True)
+    print("longest episode: " + ", ".join(f"{k} {v.longest:.1f} s" for k, v in full.items()),
+          flush=True)
     if not args.no_v9:
         v9 = ["#### `v9` preset (default)", "", *v9_table(args.episodes, args.seed), ""]
         print("\n".join(v9), flush=True)
@@ -274,7 +284,8 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t0
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed} "
-            f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}` "
+            f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}"
+            f"{' --int-commands' if args.int_commands else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
             f"within {100 * MEAN_TOL:.0f} %, ball-out share within {OUT_TOL_PP:.0f} pp.")

@@ -92,6 +92,15 @@ def reset_game(pos, vel, body, ist, noise, off, n, m, pr, wpos, wvel, wbody, wco
 
 
 @njit(cache=True)
+def int_command_args(carg1, carg2, sent1, sent2):
+    """The arguments as the UT players send them (KeepawayParams.ut_int_commands): each one
+    truncated towards zero, as SoccerCommand's "%d" of an (int) cast."""
+    for i in range(carg1.shape[0]):
+        sent1[i] = float(int(carg1[i]))
+        sent2[i] = float(int(carg2[i]))
+
+
+@njit(cache=True)
 def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, carg1, carg2,
                wpos, wvel, wbody, wconf, wphase, wloc):
     """Advance one cycle with noise[off : off + the cycle size of layout.game_noise_sizes];
@@ -108,8 +117,16 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     see_off = off + int(pr[L.SEE_NOISE_OFF])
     perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
                   see_off)
-    apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr,
-                   off + 2 + 3 * p + n)  # = layout.kick_noise_offset(n, m)
+    if pr[L.UT_INT_COMMANDS] > 0.0:
+        # KeepawayParams.ut_int_commands: the server executes the whole numbers sent
+        sent1 = np.empty(p)
+        sent2 = np.empty(p)
+        int_command_args(carg1, carg2, sent1, sent2)
+        apply_commands(pos, vel, body, acc, ctype, sent1, sent2, noise, off, p, pr,
+                       off + 2 + 3 * p + n)
+    else:
+        apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr,
+                       off + 2 + 3 * p + n)  # = layout.kick_noise_offset(n, m)
     move_all(pos, vel, acc, noise, off, p, pr)
     if pr[L.COLLISIONS] > 0.0:
         resolve_collisions(pos, vel, p, pr)

@@ -75,7 +75,8 @@ RESET_SEE_NOISE_OFF = 56  # = reset_noise_size: where a reset's see uniforms sta
 UT_INTERCEPT_CLOSE = 57
 WM_COLLISION = 58        # perception.py: UT collision detection after sense_body
 WM_LOCALISATION = 59     # perception.py: UT particle-filter localisation from the flags
-N_PARAMS = 60
+UT_INT_COMMANDS = 60     # cycle.py: the UT players send whole-number command arguments
+N_PARAMS = 61
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

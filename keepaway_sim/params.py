@@ -223,6 +223,16 @@ class KeepawayParams:
     localise from) or "full". Off by default: it moved no calibration mean beyond its
     200-episode interval and costs about 8x the per-cycle time under "server" (docs/
     benchmarks.md, "The UT localisation from the flags")."""
+    ut_int_commands: bool = False
+    """The UT players send every command argument as a whole number, truncated towards zero
+    (tjpalmer/keepaway player/SoccerTypes.cc, SoccerCommand::makeDashCommand "(dash %d)",
+    makeTurnCommand "(turn %d)", makeKickCommand "(kick %d %d)", each a (int) cast), and the
+    server executes those: a holder's turn of 0.7 degrees to the goal is (turn 0), a dash of
+    -99.6 is (dash -99). The agent's own prediction keeps the unrounded turn and dash
+    (updateAgentAndBallAfterSense: predictStateAfterCommand of the queued SoccerCommand) but
+    predicts its kick from the truncated power and angle (predictBallInfoAfterCommand's
+    (int) casts). False: the physics executes the skills' unrounded arguments. Off by default
+    (docs/benchmarks.md, "The UT takers at a held ball")."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

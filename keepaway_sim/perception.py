@@ -265,8 +265,13 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ct
     # ball: its own kick if it kicked a ball it believed kickable, else it rolls
     kicked = ctype[a] == CMD_KICK and kickable(wp, a, ball, pr)
     if kicked:
+        power = carg1[a]
+        kdir = carg2[a]
+        if pr[L.UT_INT_COMMANDS] > 0.0:  # predictBallInfoAfterCommand's (int) casts
+            power = float(int(power))
+            kdir = float(int(kdir))
         ax, ay = kick_accel(wp[a, 0], wp[a, 1], wbody[a, a], wp[ball, 0], wp[ball, 1],
-                            carg1[a], carg2[a], pr)
+                            power, kdir, pr)
         bvx = wv[ball, 0] + ax
         bvy = wv[ball, 1] + ay
         s = math.sqrt(bvx * bvx + bvy * bvy)
