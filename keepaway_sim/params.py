@@ -195,14 +195,17 @@ class KeepawayParams:
     taker_rush_held_ball: bool = True
     """Not UT: a taker runs at a ball a keeper controls (moveToPos tolerating 30 degrees)
     instead of intercepting it. KeepawayPlayer::taker intercepts (intercept(false)) whatever a
-    keeper does; that is False, and it is not the default because it can freeze a game: with
-    a still ball held next to a keeper behind the taker, interceptClose and
-    predictCommandToMoveToPos send a backward dash, which server 19 (min_dash_power 0) turns
-    into nothing, and with every velocity zero no noise moves anyone again (server19, always
-    hold, perception "server": one of 16 games of seed 0 within 1,700 cycles; the real
-    server's episodes end). With wm_localisation (the holder's neck angle from the flags, its
-    turns no longer repeating) the frozen games of seeds 0 and 2 play on, but an episode can
-    still last minutes (docs/benchmarks.md, Fidelity), so it stays True."""
+    keeper does; that is False, and it is not the default because it can freeze a game under
+    server19: a taker that needs more than one turn to a ball within 2.5 m turns its back to it
+    (predictCommandTurnTowards, "turn around and intercept with back") and then sends dash -100
+    (interceptClose, "do dash 1x, opponent close"; getPowerForDash clips to the server_param
+    "minpower", the kick range, -100), which server 19 clips to nothing (min_dash_power 0);
+    with a still ball held beside a keeper nothing changes again. The UT code has no branch
+    that leaves this state either, and a frozen episode never reaches the server's keepaway
+    log (KeepawayRef::logEpisode writes an episode when it ends), so the real server's episode
+    table cannot rule it out (docs/benchmarks.md, "The UT takers at a held ball"). With
+    wm_localisation the frozen games of seeds 0 and 2 play on, but an episode can still last
+    minutes."""
     wm_collision: bool = True
     """World models (perception "server"/"exact") detect the agent's own collisions as the UT
     players do (WorldModel::updateAgentAndBallAfterSense): when sense_body's speed is (near) zero

@@ -40,6 +40,8 @@ CASES = [
      "no_close_no_rush"),
     ("api-3v2-server19-server-localisation", 3, 2, "server19", "server", 11, "api", 1500,
      "localisation"),
+    ("api-3v2-server19-server-int-commands", 3, 2, "server19", "server", 11, "api", 1500,
+     "int_commands"),
 ]
 
 
@@ -51,6 +53,10 @@ def _behaviour(perception: str, switches: str) -> KeepawayParams:
         import dataclasses
 
         return dataclasses.replace(b, wm_localisation=True)
+    if switches == "int_commands":
+        import dataclasses
+
+        return dataclasses.replace(b, ut_int_commands=True, taker_rush_held_ball=False)
     if switches == "no_close_no_rush":
         import dataclasses
 
@@ -95,7 +101,9 @@ def fingerprint(case) -> str:
 
 # Recorded at 78cf1e7 (the "full" and "exact" cases unchanged from ae51e09); the localisation
 # case from fid at 3ea6662 (KeepawayParams.wm_localisation on, the only case that turns it on:
-# it is off by default, and with it off every other case gives these fingerprints).
+# it is off by default, and with it off every other case gives these fingerprints); the
+# int-commands case from takerfreeze (KeepawayParams.ut_int_commands and the UT takers at a
+# held ball, both off by default).
 FINGERPRINTS = {
     'api-3v2-v9-full': '5a43724bf31353ea8a5140f8be57e793d2a32c934ca34ebba9fc38bb1d606879',
     'api-3v2-v9-server': 'e5adfae3daeb5cd708340dbe7622f8353d7b0cc23666d78c0f48b45fa43d8f9a',
@@ -118,6 +126,8 @@ FINGERPRINTS = {
         '7838d81e580bddb71833baef27c0f9e222f4039703fb91f1f3fecfd5e8256e15',
     'api-3v2-server19-server-localisation':
         '316d010e25efd80c514f3f4231a4dcdbfc8d55c544cc3dfa99413fc6a359ecef',
+    'api-3v2-server19-server-int-commands':
+        'a160b293fac1d5e8287ea3e6552833f229b134422ae4bb43ec66f4cf45dca4b2',
 }
 
 
