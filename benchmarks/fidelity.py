@@ -1,7 +1,8 @@
 """Fidelity: this simulator beside the real soccer server (issue 11's calibration numbers).
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
-                                   [--ut-takers] [--int-commands] [--no-v9] [--no-ablation]
+                                   [--ut-takers] [--int-commands] [--fastest-with-takers]
+                                   [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
@@ -252,6 +253,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--int-commands", action="store_true",
                    help="every row with KeepawayParams.ut_int_commands True (the UT players' "
                         "whole-number command arguments)")
+    p.add_argument("--fastest-with-takers", action="store_true",
+                   help="every row with KeepawayParams.ut_fastest_with_takers True (the takers "
+                        "counted in the keepers' fastest-to-ball, createInterceptFeatures)")
     p.add_argument("--no-v9", action="store_true", help="skip the v9 table")
     p.add_argument("--no-ablation", action="store_true")
     p.add_argument("--write", metavar="MARKDOWN", help="replace the fidelity section there")
@@ -264,6 +268,8 @@ def main(argv: list[str] | None = None) -> int:
         BASE["taker_rush_held_ball"] = False
     if args.int_commands:
         BASE["ut_int_commands"] = True
+    if args.fastest_with_takers:
+        BASE["ut_fastest_with_takers"] = True
     t0 = time.perf_counter()
     out = []
     s19, full = server19_table(args.episodes, args.seed)
@@ -285,7 +291,8 @@ def main(argv: list[str] | None = None) -> int:
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed} "
             f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}"
-            f"{' --int-commands' if args.int_commands else ''}` "
+            f"{' --int-commands' if args.int_commands else ''}"
+            f"{' --fastest-with-takers' if args.fastest_with_takers else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
             f"within {100 * MEAN_TOL:.0f} %, ball-out share within {OUT_TOL_PP:.0f} pp.")

@@ -29,7 +29,8 @@ from keepaway_sim.physics import CMD_NONE, DEG
 from keepaway_sim.referee import kickable
 from keepaway_sim.skills import (KEEPER_SIDE, TAKER_SIDE, face_point, get_open, go_to_point,
                                  hold_ball, intercept, pass_ball, ut_ball_after, ut_cycles_to_ball,
-                                 ut_fastest_to_ball, ut_get_open, ut_hold_ball, ut_intercept,
+                                 ut_fastest_keeper_with_takers, ut_fastest_to_ball,
+                                 ut_get_open, ut_hold_ball, ut_intercept,
                                  ut_kick_to, ut_mark_most_open, ut_turn_body_to_point)
 from keepaway_sim.state_vars import sort_by_distance
 
@@ -153,7 +154,10 @@ def _ut_keeper_without_ball(i, pos, vel, body, n, m, pr, ctype, carg1, carg2, to
     else it gets open for a pass from where the fastest will get the ball (keeperSupport).
     to_ball[k]: keeper k's ut_cycles_to_ball in this world if known, else -1 (filled in)."""
     ball = n + m
-    fastest, _ = ut_fastest_to_ball(0, n, i, pos, vel, body, ball, pr)
+    if pr[L.UT_FASTEST_WITH_TAKERS] > 0.0:
+        fastest, _ = ut_fastest_keeper_with_takers(n, m, i, pos, vel, body, ball, pr)
+    else:
+        fastest, _ = ut_fastest_to_ball(0, n, i, pos, vel, body, ball, pr)
     if fastest == i:
         ut_intercept(i, KEEPER_SIDE, n, pos, vel, body, ctype, carg1, carg2, ball, pr)
         return

@@ -76,7 +76,8 @@ UT_INTERCEPT_CLOSE = 57
 WM_COLLISION = 58        # perception.py: UT collision detection after sense_body
 WM_LOCALISATION = 59     # perception.py: UT particle-filter localisation from the flags
 UT_INT_COMMANDS = 60     # cycle.py: the UT players send whole-number command arguments
-N_PARAMS = 61
+UT_FASTEST_WITH_TAKERS = 61  # behaviour.py: takers counted in the keepers' "fastest"
+N_PARAMS = 62
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

@@ -236,6 +236,14 @@ class KeepawayParams:
     predicts its kick from the truncated power and angle (predictBallInfoAfterCommand's
     (int) casts). False: the physics executes the skills' unrounded arguments. Off by default
     (docs/benchmarks.md, "The UT takers at a held ball")."""
+    ut_fastest_with_takers: bool = False
+    """A keeper without the ball decides who of the keepers goes for it as the UT players do
+    (WorldModel::createInterceptFeatures, tjpalmer/keepaway player/WorldModelHighLevel.cc): the
+    ball's predicted positions are checked for every player, takers too, and when a taker
+    reaches the ball before any keeper, the fastest keeper is the one that reaches the point
+    where that taker gets it soonest (getFastestInSetTo(OBJECT_SET_TEAMMATES, posObj, 0, 0)).
+    False: the takers are not counted (the first keeper to reach the rolling ball goes).
+    Off by default (docs/benchmarks.md, "The hand-coded keepers' decision path")."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

@@ -603,6 +603,43 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
 
 
 @njit(cache=True)
+def ut_fastest_keeper_with_takers(n, m, own, pos, vel, body, ball, pr):
+    """(keeper, cycles): createInterceptFeatures' fastest teammate to the ball in keeper
+    ``own``'s view, the takers counted (KeepawayParams.ut_fastest_with_takers).
+
+    For t = 0, 1, .. a keeper that reaches the ball's position at t within t cycles answers as
+    in ut_fastest_to_ball (the teammates are checked before the opponents at the same t). If a
+    taker does so first, at some t below when_to_intercept (at that last t the teammates
+    answer regardless: bLastCall), the answer is the keeper that reaches that ball position in
+    the fewest cycles (getFastestInSetTo(OBJECT_SET_TEAMMATES, posObj, 0, 0): the keepers in
+    index order, each skipped whose straight distance / player_speed_max is not below the best
+    count so far), with that count.
+    """
+    k, tk = ut_fastest_to_ball(0, n, own, pos, vel, body, ball, pr)
+    smax = pr[L.PLAYER_SPEED_MAX]
+    for t in range(min(tk, int(pr[L.WHEN_TO_INTERCEPT]))):
+        x, y = ut_ball_after(t, pos, vel, ball, pr)
+        taken = False
+        for j in range(n, n + m):
+            if math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2) / smax < t + 1:
+                if _cycles_to_point_cap(j, x, y, False, pos, vel, body, pr, t + 1) <= t:
+                    taken = True
+                    break
+        if not taken:
+            continue
+        best = 100
+        kbest = -1
+        for q in range(n):
+            if math.sqrt((pos[q, 0] - x) ** 2 + (pos[q, 1] - y) ** 2) / smax < best:
+                c = ut_cycles_to_point(q, x, y, q == own, pos, vel, body, pr)
+                if c < best:
+                    best = c
+                    kbest = q
+        return kbest, best
+    return k, tk
+
+
+@njit(cache=True)
 def ut_cycles_to_ball(k, pos, vel, body, ball, pr):
     """predictNrCyclesToObject(k, ball) for a player other than the viewer (101: too far)."""
     bx = pos[ball, 0]
