@@ -154,8 +154,16 @@ def test_bringup_shows_a_keepers_fatal_error_and_stops_restarting_it(procs, tmp_
     ckpt.parent.mkdir(parents=True, exist_ok=True)
     ckpt.write_bytes(b"not a checkpoint")
     subprocess.run(["kill", "-9", str(pid)], check=True)
-    text, _ = proc.communicate(timeout=900)
-    assert proc.returncode == 1
+    # once bringup has given keeper_1 up, the rest of the run (two keepers, keeper_1's decisions
+    # defaulted) shows nothing more about the restarts: stop it there
+    given_up = "keeper_1 not restarted: it failed at start-up the same way twice"
+    seen = first
+    while given_up not in seen and (line := proc.stdout.readline()):
+        seen += line
+    proc.send_signal(signal.SIGINT)
+    rest, _ = proc.communicate(timeout=300)
+    text = seen + rest
+    assert proc.returncode == 1  # a process died, whether or not the run was stopped
     assert "bringup: keeper_1 (pid" in text and "exited with -9" in text
     # the restarted keeper_1 cannot load its checkpoint: its error on bringup's console, once
     # per attempt, and no third attempt after it failed the same way twice
