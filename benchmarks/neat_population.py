@@ -3,10 +3,13 @@
     .venv/bin/python benchmarks/neat_population.py --generations 3 --pop 100
 
 Evolves a fresh population for a few generations with every genome of a generation played at
-once in the batched kernel (keeper_agents.neat_generations), and, unless --no-reference, the same
-generations with today's on-line turn-taking trainer (one KeepawayGame, genomes in turn).
-Prints training hours (the genomes' episodes; idle kernel games excluded) per wall minute and
-the wall time that rate implies for the issue's target, 700 simulated hours.
+once (keeper_agents.neat_generations): by each --paths entry, from the same seed (so the same
+generations, bit for bit): `kernel` (the networks inside the kernel on numba's threads),
+`per-cycle` (the Python loop over BatchedGames.step, chunk by chunk: the path before the
+kernel), and, unless --no-reference, the same hours with today's on-line turn-taking trainer
+(one KeepawayGame, genomes in turn). Prints training hours (the genomes' episodes) and stepped
+hours (idle games included) per wall minute, and the wall time that rate implies for the
+issue's target, 700 simulated hours.
 """
 
 from __future__ import annotations
@@ -16,13 +19,12 @@ import os
 import platform
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from keeper_agents.neat_generations import (assign_and_advance, play_generation,  # noqa: E402
-                                            train_generations)
+                                            train_generations, worker_pool)
 from keeper_agents.representations import make_representation  # noqa: E402
 from keeper_agents.trainer import TrainConfig, keeper_seeds, train  # noqa: E402
 from keepaway_sim import TaskConfig  # noqa: E402
@@ -34,6 +36,7 @@ def _warm(_: int) -> None:
     task = TaskConfig()
     reps = [make_representation("neat", task, {"pop_size": 4, "episodes_per_genome": 1}, seed=1)]
     train_generations(task, reps, hours=0.01, seed=1)
+    play_generation(task, reps, 1, kernel=False)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -47,7 +50,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--workers", type=int, default=1, help="processes playing the chunks")
     p.add_argument("--no-reference", action="store_true", help="skip the turn-taking trainer")
+    p.add_argument("--paths", default="kernel,per-cycle",
+                   help="comma-separated batched paths to time: kernel, per-cycle")
+    p.add_argument("--threads", type=int, default=0, help="numba threads (0: numba's default)")
     args = p.parse_args(argv)
+    paths = [x for x in args.paths.split(",") if x]
+    if not paths or any(x not in ("kernel", "per-cycle") for x in paths):
+        p.error(f"--paths takes kernel and/or per-cycle, got {args.paths!r}")
+    if args.threads:
+        import numba
+        numba.set_num_threads(args.threads)
     task = TaskConfig()
     params = {"pop_size": args.pop, "episodes_per_genome": args.episodes}
     n = 1 if not args.independent else task.n_keepers
@@ -56,33 +68,46 @@ def main(argv: list[str] | None = None) -> int:
           f"{platform.node()}, {os.cpu_count()} cores, load {os.getloadavg()[0]:.1f}, "
           f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
     _warm(0)  # kernel compile/load outside the timing
-    reps = [make_representation("neat", task, params, seed=s)
-            for s in keeper_seeds(args.seed, n)]
-    pool = ProcessPoolExecutor(args.workers) if args.workers > 1 else None
+    pool = worker_pool(args.workers) if args.workers > 1 else None
     if pool is not None:  # start the workers (and load the kernels there) outside the timing
         list(pool.map(_warm, range(args.workers)))
-    t0 = time.perf_counter()
-    hours_used, stepped, gens = 0.0, 0, 0
-    while gens < args.generations:  # whole generations (train_generations' loop, no budget)
-        play = play_generation(task, reps, args.seed, pool=pool)
-        assign_and_advance(reps, play)
-        hours_used += sum(c for eps in play.cycles for c in eps) / 36_000
-        stepped += play.simulated_cycles
-        gens += 1
-    wall = time.perf_counter() - t0
+    import numba
+    rates = {}
+    for path in paths:
+        reps = [make_representation("neat", task, params, seed=s)
+                for s in keeper_seeds(args.seed, n)]
+        t0 = time.perf_counter()
+        hours_used, stepped, gens = 0.0, 0, 0
+        while gens < args.generations:  # whole generations (train_generations' loop, no budget)
+            play = play_generation(task, reps, args.seed, pool=pool, kernel=path == "kernel")
+            assign_and_advance(reps, play)
+            hours_used += sum(c for eps in play.cycles for c in eps) / 36_000
+            stepped += play.simulated_cycles
+            gens += 1
+        wall = time.perf_counter() - t0
+        rate = rates[path] = hours_used / (wall / 60.0)
+        how = (f"{args.workers} worker processes" if pool is not None else
+               f"{numba.get_num_threads()} numba threads" if path == "kernel" else "1 process")
+        print(f"population-parallel, {path} ({how}): {gens} generations, {hours_used:.2f} sim h "
+              f"of training, {stepped / 36_000:.2f} h stepped, in {wall:.1f} s "
+              f"= {rate:.1f} sim h / wall min; 700 h would take {TARGET_HOURS / rate:.1f} min",
+              flush=True)
     if pool is not None:
         pool.shutdown()
-    rate = hours_used / (wall / 60.0)
-    print(f"population-parallel (batched kernel, {args.workers} worker(s)): {gens} generations, {hours_used:.2f} sim h "
-          f"of training ({stepped / 36_000:.2f} h stepped, idle games included) in {wall:.1f} s "
-          f"= {rate:.1f} sim h / wall min; 700 h would take {TARGET_HOURS / rate:.1f} min")
     if not args.no_reference:
         cfg = TrainConfig(representation="neat", hours=hours_used, seed=args.seed,
                           params=params, shared=not args.independent)
         res = train(cfg)
         ref = res.total_cycles / 36_000 / (res.wall_s / 60.0)
         print(f"turn-taking on-line trainer (KeepawayGame): {res.total_cycles / 36_000:.2f} sim h "
-              f"in {res.wall_s:.1f} s = {ref:.1f} sim h / wall min; ratio {rate / ref:.2f}x")
+              f"in {res.wall_s:.1f} s = {ref:.1f} sim h / wall min; 700 h would take "
+              f"{TARGET_HOURS / ref:.1f} min")
+    for path, rate in rates.items():
+        print(f"{path}: {rate / ref:.2f}x the turn-taking trainer"
+              + (f", {rate / rates['per-cycle']:.2f}x per-cycle" if path == "kernel"
+                 and "per-cycle" in rates else ""))
+    if "kernel" in rates and "per-cycle" in rates and args.no_reference:
+        print(f"kernel: {rates['kernel'] / rates['per-cycle']:.2f}x per-cycle")
     return 0
 
 

@@ -16,11 +16,12 @@ from numba import njit, prange
 
 from keepaway_sim import layout as L
 from keepaway_sim.cycle import make_scratch, reset_game, step_world
+from keepaway_sim.ffnet import NetworkTable, network_argmax
 from keepaway_sim.noise import BLOCK_CYCLES, localisation_states, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params
 from keepaway_sim.perception import LOC_RNG, LOC_SIZE
 from keepaway_sim.policies import KERNEL_IDS, check_policy_name, kernel_action
-from keepaway_sim.state_vars import state_vectors_batch
+from keepaway_sim.state_vars import state_vector_into, state_vectors_batch
 from keepaway_sim.task import TaskConfig
 
 
@@ -91,6 +92,71 @@ def run_policy_parallel(pos, vel, body, ist, noise, ptr, n, m, pr, policy_id, le
         n_out[b] = nb
         ptr[b] = pb
         left[b] -= played
+
+
+@njit(cache=True)
+def play_networks_game(pos, vel, body, ist, noise, ptr, n, m, pr, kc, kr, left, nets, scales,
+                       out_len, n_out, eval_start, node, act, bias, response, link_start, src,
+                       weight, n_outputs, n_slots, wpos, wvel, wbody, wconf, wphase, wloc):
+    """Play one game until `left` more episodes end, keeper i acting by network nets[i] on its
+    state vector over scales[i] (step_batch's cycle, with argmax of the network's outputs).
+
+    Episode lengths go to out_len[n_out...]. Stops early when the noise buffer runs low.
+    Returns (episodes ended, cycles stepped, new ptr).
+    """
+    acc, ctype, c1, c2 = make_scratch(n, m)
+    actions = np.empty(n, dtype=np.int64)
+    n_in = scales.shape[1]
+    sv = np.empty(n_in)
+    x = np.empty(n_in)
+    values = np.empty(n_slots)
+    dec = L.LAST_DEC + n
+    cap = noise.shape[0]
+    ended = 0
+    stepped = 0
+    while ended < left:
+        if ptr + kc + kr > cap:
+            break
+        for i in range(n):
+            if ist[dec + i] == 1:
+                state_vector_into(wpos[i], i, n, m, sv)
+                for j in range(n_in):
+                    x[j] = sv[j] / scales[i, j]
+                actions[i] = network_argmax(nets[i], x, values, n_outputs, eval_start, node, act,
+                                            bias, response, link_start, src, weight)
+            else:
+                actions[i] = -1
+        step_world(pos, vel, body, ist, actions, noise, ptr, n, m, pr, acc, ctype, c1, c2, wpos,
+                   wvel, wbody, wconf, wphase, wloc)
+        ptr += kc
+        stepped += 1
+        if ist[L.DONE] == 1:
+            out_len[n_out + ended] = ist[L.CYCLE]
+            ended += 1
+            reset_game(pos, vel, body, ist, noise, ptr, n, m, pr, wpos, wvel, wbody, wconf,
+                       wphase, wloc)
+            ptr += kr
+    return ended, stepped, ptr
+
+
+@njit(cache=True, parallel=True)
+def run_networks_parallel(pos, vel, body, ist, noise, ptr, n, m, pr, kc, kr, games, left, nets,
+                          scales, out_len, n_out, stepped, eval_start, node, act, bias, response,
+                          link_start, src, weight, n_outputs, n_slots, wpos, wvel, wbody, wconf,
+                          wphase, wloc):
+    """play_networks_game for the listed games, spread over numba's threads (the games are
+    independent: the same results with any number of threads)."""
+    for t in prange(games.shape[0]):
+        b = games[t]
+        e, c, p = play_networks_game(pos[b], vel[b], body[b], ist[b], noise[b], ptr[b], n, m, pr,
+                                     kc, kr, left[b], nets[b], scales, out_len[b], n_out[b],
+                                     eval_start, node, act, bias, response, link_start, src,
+                                     weight, n_outputs, n_slots, wpos[b], wvel[b], wbody[b],
+                                     wconf[b], wphase[b], wloc[b])
+        n_out[b] += e
+        left[b] -= e
+        stepped[b] += c
+        ptr[b] = p
 
 
 @njit(cache=True)
@@ -165,10 +231,16 @@ class BatchedGames:
     def __init__(self, task: TaskConfig | None = None, n_games: int = 64,
                  params: ServerParams | None = None, seed: int = 0, noise: bool = True,
                  behaviour: KeepawayParams | None = None, block_cycles: int = BLOCK_CYCLES,
-                 parallel: bool = True):
+                 parallel: bool = True, game_seeds: list | None = None):
+        """game_seeds (one per game) replaces game_seed(seed, b) as game b's seed, e.g. to
+        step games of several batches at once."""
         self.task = task if task is not None else TaskConfig()
         if not isinstance(n_games, (int, np.integer)) or n_games < 1:
             raise ValueError(f"n_games must be an integer >= 1, got {n_games!r}")
+        if game_seeds is not None and len(game_seeds) != n_games:
+            raise ValueError(f"need {n_games} game_seeds, got {len(game_seeds)}")
+        seeds = ([game_seed(seed, b) for b in range(int(n_games))] if game_seeds is None else
+                 list(game_seeds))
         n, m = self.task.n_keepers, self.task.n_takers
         self.n_games = int(n_games)
         self.parallel = bool(parallel)
@@ -177,7 +249,7 @@ class BatchedGames:
         self._behaviour = behaviour if behaviour is not None else KeepawayParams()
         self._kc, self._kr = L.game_noise_sizes(
             n, m, L.PERCEPTION_MODES[self._behaviour.perception])
-        self._rngs = [make_rng(game_seed(seed, b)) for b in range(self.n_games)]
+        self._rngs = [make_rng(seeds[b]) for b in range(self.n_games)]
         cap = max(block_cycles, 4) * self._kc + 2 * self._kr
         self._noise = np.stack([r.random(cap) for r in self._rngs])
         self._ptr = np.zeros(self.n_games, dtype=np.int64)
@@ -194,7 +266,7 @@ class BatchedGames:
         self._wphase = np.zeros((self.n_games, p), dtype=np.int64)
         self._wloc = np.zeros((self.n_games, p, LOC_SIZE))
         for b in range(self.n_games):
-            self._wloc[b, :, LOC_RNG] = localisation_states(game_seed(seed, b), p)
+            self._wloc[b, :, LOC_RNG] = localisation_states(seeds[b], p)
         _reset_batch(self._pos, self._vel, self._body, self._ist, self._noise, self._ptr, n, m,
                      self._pr, self._kr, *self._wm, self._wloc)
 
@@ -268,6 +340,41 @@ class BatchedGames:
                    n, self._m, self._pr, self._kc, self._kr, done, reason, length, final,
                    *self._wm, self._wloc)
         return BatchStep(done.astype(bool), reason, length, final, defaulted)
+
+    def play_networks(self, table: NetworkTable, nets: np.ndarray, scales: np.ndarray,
+                      episodes: int) -> tuple[np.ndarray, np.ndarray]:
+        """Play `episodes` more episodes of every game, keeper k of game b acting by argmax of
+        network nets[b, k] of `table` on its state vector / scales[k], on numba's threads; a
+        game stops being stepped once its episodes are played. Returns the episode lengths
+        (B, episodes) and the cycles each game stepped (B,). Game b plays as step() with those
+        actions would (and is left reset after its last episode)."""
+        b, n = self.n_games, self._n
+        nets = np.ascontiguousarray(nets, dtype=np.int64)
+        scales = np.ascontiguousarray(scales, dtype=np.float64)
+        if nets.shape != (b, n) or np.any(nets < 0) or np.any(nets >= table.n_networks):
+            raise ValueError(f"nets must be ({b}, {n}) indices into the table's "
+                             f"{table.n_networks} networks")
+        if scales.shape != (n, self.task.n_state_vars) or table.n_inputs != scales.shape[1]:
+            raise ValueError(f"need {self.task.n_state_vars}-input networks and scales of shape "
+                             f"{(n, self.task.n_state_vars)}, got {table.n_inputs} and "
+                             f"{scales.shape}")
+        if table.n_outputs != self.task.n_actions:
+            raise ValueError(f"need {self.task.n_actions} network outputs, got "
+                             f"{table.n_outputs}")
+        episodes = int(episodes)
+        out_len = np.zeros((b, max(episodes, 0)), dtype=np.int64)
+        n_out = np.zeros(b, dtype=np.int64)
+        stepped = np.zeros(b, dtype=np.int64)
+        left = np.full(b, max(episodes, 0), dtype=np.int64)
+        while True:
+            games = np.flatnonzero(left > 0)
+            if not len(games):
+                return out_len, stepped
+            self._refill()
+            run_networks_parallel(self._pos, self._vel, self._body, self._ist, self._noise,
+                                  self._ptr, n, self._m, self._pr, self._kc, self._kr, games,
+                                  left, nets, scales, out_len, n_out, stepped, *table.arrays,
+                                  table.n_outputs, table.n_slots, *self._wm, self._wloc)
 
     def run(self, policy: str, n_cycles: int, max_records: int | None = None) -> EpisodeRecords:
         """Play n_cycles cycles of every game under a benchmark policy run inside the kernel.

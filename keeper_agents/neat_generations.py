@@ -3,11 +3,13 @@
 Generation g is evaluated on games of its own: genome j plays its `episodes_per_genome`
 episodes on game (seed, g, j // CHUNK, j % CHUNK); keeper k of that game acts with genome j of
 keeper k's population (independent learners) or of the one shared population. Fitness = the
-mean hold time (s) of its episodes, as in on-line NEAT. `batched=True` steps each chunk's games
-together (keepaway_sim.BatchedGames with outside actions), chunks spread over `workers`
-processes; `batched=False` plays the games one after another on KeepawayGame: the same numbers
-bit for bit, the slow reference. A chunk's games that have played their episodes idle on until
-its last one ends; those cycles are not training time.
+mean hold time (s) of its episodes, as in on-line NEAT. `batched=True` plays all the games
+inside the kernel (keepaway_sim.BatchedGames.play_networks: the networks as flat tables, the
+games on numba's threads, each game stepped only until its episodes are played), or the chunks
+in `workers` processes; `batched=False` plays the games one after another on KeepawayGame: the
+same numbers bit for bit, the slow reference. kernel=False keeps the older Python loop over
+BatchedGames.step (a chunk's finished games idle on until its last one ends; those cycles are
+not training time), the path for networks the kernel cannot play.
 """
 
 from __future__ import annotations
@@ -56,17 +58,26 @@ def _act(net, state: np.ndarray, scale: np.ndarray) -> int:
 
 
 def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = True,
-                    noise: bool = True, pool=None) -> GenerationPlay:
-    """Play every genome's episodes of the current generation (no fitness assigned yet);
-    `pool` (a concurrent.futures executor) plays the chunks in other processes."""
+                    noise: bool = True, pool=None, kernel: bool = True) -> GenerationPlay:
+    """Play every genome's episodes of the current generation (no fitness assigned yet).
+
+    Batched, the networks play inside the kernel, all genomes' games in one call on numba's
+    threads (kernel=False: the Python loop over BatchedGames.step, chunk by chunk, which is
+    also the path for networks the kernel cannot play); `pool` (a concurrent.futures executor)
+    plays the chunks in other processes instead."""
     n = task.n_keepers
     if len(reps) not in (1, n):
         raise ValueError(f"need 1 or {n} NEAT populations, got {len(reps)}")
     gen = int(reps[0].generation)
     episodes = int(reps[0].params.episodes_per_genome)
     nets, scales = _networks(reps, n)
+    if batched and kernel and pool is None:
+        seeds = [(int(seed), gen, j // CHUNK, j % CHUNK) for j in range(len(nets))]
+        played = _play_kernel(task, nets, scales, seeds, episodes, noise)
+        if played is not None:
+            return GenerationPlay(gen, *played)
     jobs = [(task, nets[c:c + CHUNK], scales, (int(seed), gen, c // CHUNK), episodes, noise,
-             batched) for c in range(0, len(nets), CHUNK)]
+             batched, kernel) for c in range(0, len(nets), CHUNK)]
     done = pool.map(_play_chunk, jobs) if pool is not None else map(_play_chunk, jobs)
     cycles: list[list[int]] = []
     stepped = 0
@@ -77,9 +88,10 @@ def play_generation(task, reps: list[NeatPolicy], seed: int, batched: bool = Tru
 
 
 def _play_chunk(job) -> tuple[list[list[int]], int]:
-    task, nets, scales, seed, episodes, noise, batched = job
-    return (_play_batched if batched else _play_serial)(task, nets, scales, seed, episodes,
-                                                        noise)
+    task, nets, scales, seed, episodes, noise, batched, kernel = job
+    if not batched:
+        return _play_serial(task, nets, scales, seed, episodes, noise)
+    return _play_batched(task, nets, scales, seed, episodes, noise, kernel)
 
 
 def play_networks(task, nets: list, scales: list, seed, episodes: int, noise: bool = True
@@ -89,8 +101,37 @@ def play_networks(task, nets: list, scales: list, seed, episodes: int, noise: bo
     return _play_batched(task, nets, scales, tuple(seed), episodes, noise)
 
 
-def _play_batched(task, nets, scales, seed: tuple, episodes: int, noise: bool):
+def _play_kernel(task, nets, scales, game_seeds: list, episodes: int, noise: bool):
+    """Game b (seed game_seeds[b]) played inside the kernel with keeper k acting by nets[b][k]:
+    (episode lengths per game, cycles stepped), or None if a network cannot be played there."""
     from keepaway_sim import BatchedGames
+    from keeper_agents.representations.neat_batch import network_table
+    index: dict[int, int] = {}
+    unique = []
+    for row in nets:
+        for net in row:
+            if id(net) not in index:
+                index[id(net)] = len(unique)
+                unique.append(net)
+    table = network_table(unique)
+    if table is None:
+        return None
+    ids = np.array([[index[id(net)] for net in row] for row in nets], dtype=np.int64)
+    games = BatchedGames(task, len(nets), noise=noise, parallel=True, game_seeds=game_seeds)
+    lengths, stepped = games.play_networks(table, ids, np.array(scales, dtype=np.float64),
+                                           episodes)
+    return [[int(c) for c in row] for row in lengths], int(stepped.sum())
+
+
+def _play_batched(task, nets, scales, seed: tuple, episodes: int, noise: bool,
+                  kernel: bool = True):
+    from keepaway_sim import BatchedGames
+    from keepaway_sim.batched import game_seed
+    if kernel:
+        played = _play_kernel(task, nets, scales, [game_seed(seed, b) for b in range(len(nets))],
+                              episodes, noise)
+        if played is not None:
+            return played
     n = task.n_keepers
     games = BatchedGames(task, len(nets), seed=seed, noise=noise, parallel=False)
     left = np.full(len(nets), episodes, dtype=np.int64)
@@ -190,11 +231,24 @@ def train_generations(task, reps: list[NeatPolicy], hours: float, seed: int,
     after_generation(end hours, reps) runs after each generation (e.g. a champion evaluation).
     workers > 1 plays the chunks in that many processes (same numbers)."""
     if workers > 1:
-        from concurrent.futures import ProcessPoolExecutor
-        with ProcessPoolExecutor(max_workers=int(workers)) as pool:
+        with worker_pool(int(workers)) as pool:
             return _train(task, reps, hours, seed, batched, noise, after_generation, on_episode,
                           pool)
     return _train(task, reps, hours, seed, batched, noise, after_generation, on_episode, None)
+
+
+def _one_thread() -> None:
+    import numba
+    numba.set_num_threads(1)
+
+
+def worker_pool(workers: int):
+    """A process pool for play_generation's chunks: spawned, not forked (fork() after numba's
+    OpenMP threads have run aborts the child), one numba thread per worker."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+    return ProcessPoolExecutor(max_workers=workers, initializer=_one_thread,
+                               mp_context=multiprocessing.get_context("spawn"))
 
 
 def _train(task, reps, hours, seed, batched, noise, after_generation, on_episode, pool):

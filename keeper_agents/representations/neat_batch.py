@@ -1,7 +1,9 @@
-"""A neat-python `FeedForwardNetwork` compiled to numpy: one pass evaluates a batch of states.
+"""A neat-python `FeedForwardNetwork` compiled to numpy: one pass evaluates a batch of states;
+and many networks compiled to a keepaway_sim.ffnet.NetworkTable, played inside the kernel.
 
 Same node order, link order and sequential sums as `FeedForwardNetwork.activate` (Python 3.11
-`sum`), so outputs match it to the last bit or an ulp of exp/tanh; used by offline NEAT (ORT 2b).
+`sum`): BatchNetwork's outputs match it to the last bit or an ulp of exp/tanh (offline NEAT,
+ORT 2b); the table's argmax matches it bit for bit (population-parallel NEAT).
 """
 
 from __future__ import annotations
@@ -59,3 +61,52 @@ class BatchNetwork:
                 s = s + values[i] * w
             values[node] = f(bias + response * s)
         return np.stack([values[k] for k in self.output_nodes], axis=1)
+
+
+def _kernel_activations() -> dict:
+    from neat import activations
+    from keepaway_sim.ffnet import ACTIVATIONS
+    return {getattr(activations, f"{name}_activation"): kind for name, kind in ACTIVATIONS.items()}
+
+
+def network_table(nets: list):
+    """keepaway_sim.ffnet.NetworkTable of neat-python FeedForwardNetworks (network q = nets[q]),
+    for playing them inside the kernel; None if one of them cannot be played there (another
+    aggregation or activation than sum and tanh/sigmoid/relu/identity, or a link read before
+    its node is evaluated, which activate would take from the previous call)."""
+    from neat import aggregations
+    from keepaway_sim.ffnet import NetworkTable
+    kinds = _kernel_activations()
+    if not nets:
+        return None
+    n_in, n_out = len(nets[0].input_nodes), len(nets[0].output_nodes)
+    eval_start, node, act, bias, response, link_start, src, weight = [0], [], [], [], [], [0], [], []
+    n_slots = n_in + n_out
+    for net in nets:
+        if len(net.input_nodes) != n_in or len(net.output_nodes) != n_out:
+            return None
+        slot = {k: j for j, k in enumerate(list(net.input_nodes) + list(net.output_nodes))}
+        evaluated = {k for k, *_ in net.node_evals}
+        ready = set(net.input_nodes) | (set(net.output_nodes) - evaluated)  # unevaluated: 0.0
+        for k, f, agg, b, r, links in net.node_evals:
+            if agg is not aggregations.sum_aggregation or f not in kinds or k in net.input_nodes:
+                return None
+            for i, w in links:
+                if i not in ready:
+                    return None
+                src.append(slot[i])
+                weight.append(float(w))
+            if k not in slot:
+                slot[k] = len(slot)
+            ready.add(k)
+            node.append(slot[k])
+            act.append(kinds[f])
+            bias.append(float(b))
+            response.append(float(r))
+            link_start.append(len(src))
+        eval_start.append(len(node))
+        n_slots = max(n_slots, len(slot))
+    i64, f64 = np.int64, np.float64
+    return NetworkTable(n_in, n_out, n_slots, np.array(eval_start, i64), np.array(node, i64),
+                        np.array(act, i64), np.array(bias, f64), np.array(response, f64),
+                        np.array(link_start, i64), np.array(src, i64), np.array(weight, f64))

@@ -25,17 +25,28 @@ def snapshot(reps):
 
 @pytest.mark.parametrize("shared", [True, False])
 def test_batched_generation_equals_serial_per_genome_play(shared):
+    """In the kernel (1 or 2 numba threads), by the Python loop over BatchedGames.step, and
+    game by game on KeepawayGame: the same episodes and populations."""
+    import numba
     task = TaskConfig()
     runs = []
-    for batched in (True, False):
+    before = numba.get_num_threads()
+    for batched, kernel, threads in ((True, True, before), (True, True, 1), (True, False, 1),
+                                     (False, True, 1)):
         reps = populations(task, shared)
         plays = []
-        for _ in range(3):
-            play = play_generation(task, reps, seed=11, batched=batched)
-            plays.append(play.cycles)
-            assign_and_advance(reps, play)
+        numba.set_num_threads(threads)
+        try:
+            for _ in range(3):
+                play = play_generation(task, reps, seed=11, batched=batched, kernel=kernel)
+                plays.append(play.cycles)
+                if batched and kernel:  # no idle games: stepped cycles are training cycles
+                    assert play.simulated_cycles == sum(sum(eps) for eps in play.cycles)
+                assign_and_advance(reps, play)
+        finally:
+            numba.set_num_threads(before)
         runs.append((plays, snapshot(reps), [genome_to_json(r.champion()) for r in reps]))
-    assert runs[0] == runs[1]
+    assert runs[0] == runs[1] == runs[2] == runs[3]
     plays = runs[0][0]
     assert all(len(eps) == 2 for gen in plays for eps in gen)  # 5 genomes x 2 episodes each
     assert len({c for gen in plays for eps in gen for c in eps}) > 5  # real, varied episodes
@@ -104,3 +115,47 @@ def test_worker_processes_give_the_same_generations():
         out = train_generations(task, reps, hours=0.06, seed=5, workers=workers)
         runs.append((out.hold_time_s.tolist(), out.generations, snapshot(reps)))
     assert runs[0] == runs[1] and runs[0][1] >= 1
+
+
+@pytest.mark.parametrize("activation", ["tanh", "sigmoid", "relu", "identity"])
+def test_network_table_acts_as_activate_bit_for_bit(activation):
+    """Evolved networks (hidden nodes, disabled links) in the kernel's flat table pick the
+    same action as argmax(FeedForwardNetwork.activate) on random inputs."""
+    from keeper_agents.representations.neat_batch import network_table
+    from keepaway_sim.ffnet import network_argmax
+    task = TaskConfig()
+    rep = make_representation("neat", task, {"pop_size": 20, "activation": activation,
+                                             "node_add_prob": 0.6, "conn_add_prob": 0.6},
+                              seed=1)
+    for g in range(4):  # mutations grow hidden nodes
+        for key in rep.order:
+            rep.population.population[key].fitness = float(key % 7)
+        rep._advance(lambda genomes, config: None)
+    nets = [rep.network(rep.population.population[k]) for k in rep.order]
+    assert max(len(n.node_evals) for n in nets) > task.n_actions  # some hidden nodes
+    table = network_table(nets)
+    rng = np.random.default_rng(2)
+    values = np.empty(table.n_slots)
+    agree = 0
+    for q, net in enumerate(nets):
+        for x in rng.normal(scale=2.0, size=(30, task.n_state_vars)):
+            want = int(np.argmax(net.activate(x.tolist())))
+            got = network_argmax(q, x, values, table.n_outputs, *table.arrays)
+            assert got == want
+            agree += 1
+    assert agree == 600
+
+
+def test_networks_the_kernel_cannot_play_take_the_python_loop():
+    """A `sin` population is not tabled; play_generation falls back to BatchedGames.step
+    and still equals the serial reference."""
+    from keeper_agents.representations.neat_batch import network_table
+    task = TaskConfig()
+    params = {"pop_size": 3, "episodes_per_genome": 1, "activation": "sin"}
+    runs = []
+    for batched in (True, False):
+        reps = [make_representation("neat", task, params, seed=5)]
+        nets = [reps[0].network(g) for g in reps[0].population.population.values()]
+        assert network_table(nets) is None
+        runs.append(play_generation(task, reps, seed=3, batched=batched).cycles)
+    assert runs[0] == runs[1] and len(runs[0]) == 3

@@ -101,3 +101,84 @@ def test_batch_seeds_give_distinct_games_and_match_single_games():
     assert np.array_equal(single.positions(), pos[2])
     with pytest.raises(ValueError, match="seed must be a non-negative int"):
         BatchedGames(TaskConfig(), 2, seed=-3)
+
+
+def test_game_seeds_replace_the_batch_seeds():
+    a = BatchedGames(TaskConfig(), 2, seed=(7, 1))
+    b = BatchedGames(TaskConfig(), 2, game_seeds=[(7, 1, 0), (7, 1, 1)])
+    c = BatchedGames(TaskConfig(), 2, game_seeds=[(7, 1, 1), (7, 1, 0)])
+    for _ in range(50):
+        a.step(None), b.step(None), c.step(None)
+    assert np.array_equal(a.positions(), b.positions())
+    assert np.array_equal(a.positions()[::-1], c.positions())
+    with pytest.raises(ValueError, match="need 2 game_seeds, got 1"):
+        BatchedGames(TaskConfig(), 2, game_seeds=[(1, 2)])
+
+
+def linear_table(weights, biases):
+    """NetworkTable of one-layer identity networks: output o = bias[o] + sum_j x[j] W[o, j]."""
+    from keepaway_sim.ffnet import ACTIVATIONS, NetworkTable
+    n_out, n_in = weights[0].shape
+    es, node, act, bias, resp, ls, src, w = [0], [], [], [], [], [0], [], []
+    for wq, bq in zip(weights, biases):
+        for o in range(n_out):
+            src += list(range(n_in))
+            w += list(wq[o])
+            ls.append(len(src))
+            node.append(n_in + o)
+            act.append(ACTIVATIONS["identity"])
+            bias.append(bq[o])
+            resp.append(1.0)
+        es.append(len(node))
+    i, f = np.int64, np.float64
+    return NetworkTable(n_in, n_out, n_in + n_out, np.array(es, i), np.array(node, i),
+                        np.array(act, i), np.array(bias, f), np.array(resp, f), np.array(ls, i),
+                        np.array(src, i), np.array(w, f))
+
+
+def linear_action(wq, bq, x):
+    out = [float(bq[o]) + sum([float(v) * float(c) for v, c in zip(x, wq[o])])
+           for o in range(len(bq))]
+    return int(np.argmax(out))
+
+
+@pytest.mark.parametrize("task", [TaskConfig(3, 2), TaskConfig(4, 3)])
+def test_play_networks_matches_stepping_with_the_networks_actions(task):
+    """Networks played inside the kernel = BatchedGames.step with the same argmax actions, and
+    a game stops being stepped once its episodes are played (1 and 2 threads alike)."""
+    import numba
+
+    rng = np.random.default_rng(0)
+    n, s = task.n_keepers, task.n_state_vars
+    weights = [rng.normal(size=(n, s)) for _ in range(3)]
+    biases = [rng.normal(size=n) for _ in range(3)]
+    table = linear_table(weights, biases)
+    nets = np.array([[0] * n, [1] * n, list(range(n)) if n <= 3 else [2, 0, 1, 2]])
+    scales = np.tile(np.linspace(10.0, 180.0, s), (n, 1))
+    runs = []
+    for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+        before = numba.get_num_threads()
+        numba.set_num_threads(threads)
+        try:
+            games = BatchedGames(task, 3, seed=4, block_cycles=64)  # several refills
+            runs.append(games.play_networks(table, nets, scales, 4) + (games.positions(),))
+        finally:
+            numba.set_num_threads(before)
+    lengths, stepped, _ = runs[0]
+    assert all(np.array_equal(a, b) for a, b in zip(runs[0], runs[1]))
+    np.testing.assert_array_equal(stepped, lengths.sum(axis=1))
+    ref = BatchedGames(task, 3, seed=4)
+    ended = [[] for _ in range(3)]
+    while min(len(e) for e in ended) < 4:
+        states, due = ref.states(), ref.deciding()
+        acts = np.full((3, n), -1)
+        for b, k in np.argwhere(due):
+            q = nets[b, k]
+            acts[b, k] = linear_action(weights[q], biases[q], states[b, k] / scales[k])
+        res = ref.step(acts)
+        for b in np.flatnonzero(res.done):
+            ended[b].append(int(res.episode_cycles[b]))
+    assert [e[:4] for e in ended] == lengths.tolist()
+    assert len(set(lengths.ravel().tolist())) > 3
+    with pytest.raises(ValueError, match="nets must be"):
+        BatchedGames(task, 3).play_networks(table, nets[:2], scales, 1)
