@@ -5,11 +5,11 @@
 Evolves a fresh population for a few generations with every genome of a generation played at
 once (keeper_agents.neat_generations): by each --paths entry, from the same seed (so the same
 generations, bit for bit): `kernel` (the networks inside the kernel on numba's threads),
-`per-cycle` (the Python loop over BatchedGames.step, chunk by chunk: the path before the
+`kernel-1` (the same on one thread), `per-cycle` (the Python loop over BatchedGames.step, chunk by chunk: the path before the
 kernel), and, unless --no-reference, the same hours with today's on-line turn-taking trainer
 (one KeepawayGame, genomes in turn). Prints training hours (the genomes' episodes) and stepped
-hours (idle games included) per wall minute, and the wall time that rate implies for the
-issue's target, 700 simulated hours.
+hours (idle games included) per wall minute, the process's CPU seconds (all threads), and the
+wall time that rate implies for the issue's target, 700 simulated hours.
 """
 
 from __future__ import annotations
@@ -51,12 +51,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", type=int, default=1, help="processes playing the chunks")
     p.add_argument("--no-reference", action="store_true", help="skip the turn-taking trainer")
     p.add_argument("--paths", default="kernel,per-cycle",
-                   help="comma-separated batched paths to time: kernel, per-cycle")
+                   help="comma-separated batched paths to time: kernel, kernel-1, per-cycle")
     p.add_argument("--threads", type=int, default=0, help="numba threads (0: numba's default)")
     args = p.parse_args(argv)
     paths = [x for x in args.paths.split(",") if x]
-    if not paths or any(x not in ("kernel", "per-cycle") for x in paths):
-        p.error(f"--paths takes kernel and/or per-cycle, got {args.paths!r}")
+    if not paths or any(x not in ("kernel", "kernel-1", "per-cycle") for x in paths):
+        p.error(f"--paths takes kernel, kernel-1 and/or per-cycle, got {args.paths!r}")
     if args.threads:
         import numba
         numba.set_num_threads(args.threads)
@@ -73,23 +73,25 @@ def main(argv: list[str] | None = None) -> int:
         list(pool.map(_warm, range(args.workers)))
     import numba
     rates = {}
+    threads = numba.get_num_threads()
     for path in paths:
+        numba.set_num_threads(1 if path == "kernel-1" else threads)
         reps = [make_representation("neat", task, params, seed=s)
                 for s in keeper_seeds(args.seed, n)]
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         hours_used, stepped, gens = 0.0, 0, 0
         while gens < args.generations:  # whole generations (train_generations' loop, no budget)
-            play = play_generation(task, reps, args.seed, pool=pool, kernel=path == "kernel")
+            play = play_generation(task, reps, args.seed, pool=pool, kernel=path != "per-cycle")
             assign_and_advance(reps, play)
             hours_used += sum(c for eps in play.cycles for c in eps) / 36_000
             stepped += play.simulated_cycles
             gens += 1
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
         rate = rates[path] = hours_used / (wall / 60.0)
         how = (f"{args.workers} worker processes" if pool is not None else
-               f"{numba.get_num_threads()} numba threads" if path == "kernel" else "1 process")
+               f"{numba.get_num_threads()} numba thread(s)" if path != "per-cycle" else "1 process")
         print(f"population-parallel, {path} ({how}): {gens} generations, {hours_used:.2f} sim h "
-              f"of training, {stepped / 36_000:.2f} h stepped, in {wall:.1f} s "
+              f"of training, {stepped / 36_000:.2f} h stepped, in {wall:.1f} s (cpu {cpu:.1f} s) "
               f"= {rate:.1f} sim h / wall min; 700 h would take {TARGET_HOURS / rate:.1f} min",
               flush=True)
     if pool is not None:
@@ -102,12 +104,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"turn-taking on-line trainer (KeepawayGame): {res.total_cycles / 36_000:.2f} sim h "
               f"in {res.wall_s:.1f} s = {ref:.1f} sim h / wall min; 700 h would take "
               f"{TARGET_HOURS / ref:.1f} min")
-    for path, rate in rates.items():
-        print(f"{path}: {rate / ref:.2f}x the turn-taking trainer"
-              + (f", {rate / rates['per-cycle']:.2f}x per-cycle" if path == "kernel"
-                 and "per-cycle" in rates else ""))
-    if "kernel" in rates and "per-cycle" in rates and args.no_reference:
-        print(f"kernel: {rates['kernel'] / rates['per-cycle']:.2f}x per-cycle")
+        for path, rate in rates.items():
+            print(f"{path}: {rate / ref:.2f}x the turn-taking trainer")
+    for path in ("kernel", "kernel-1"):
+        if path in rates and "per-cycle" in rates:
+            print(f"{path}: {rates[path] / rates['per-cycle']:.2f}x per-cycle")
     return 0
 
 
