@@ -43,6 +43,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--generations", type=int, default=3)
+    p.add_argument("--hours", type=float, default=0.0,
+                   help="play whole generations until this many training hours instead")
     p.add_argument("--pop", type=int, default=100, help="population size (paper: 100)")
     p.add_argument("--episodes", type=int, default=5, help="episodes per genome")
     p.add_argument("--independent", action="store_true",
@@ -79,10 +81,14 @@ def main(argv: list[str] | None = None) -> int:
         reps = [make_representation("neat", task, params, seed=s)
                 for s in keeper_seeds(args.seed, n)]
         t0, c0 = time.perf_counter(), time.process_time()
-        hours_used, stepped, gens = 0.0, 0, 0
-        while gens < args.generations:  # whole generations (train_generations' loop, no budget)
+        hours_used, stepped, gens, t_play, t_neat = 0.0, 0, 0, 0.0, 0.0
+        while (hours_used < args.hours if args.hours > 0 else gens < args.generations):
+            # whole generations (train_generations' loop, no budget)
+            t1 = time.perf_counter()
             play = play_generation(task, reps, args.seed, pool=pool, kernel=path != "per-cycle")
+            t2 = time.perf_counter()
             assign_and_advance(reps, play)
+            t_play, t_neat = t_play + t2 - t1, t_neat + time.perf_counter() - t2
             hours_used += sum(c for eps in play.cycles for c in eps) / 36_000
             stepped += play.simulated_cycles
             gens += 1
@@ -92,8 +98,8 @@ def main(argv: list[str] | None = None) -> int:
                f"{numba.get_num_threads()} numba thread(s)" if path != "per-cycle" else "1 process")
         print(f"population-parallel, {path} ({how}): {gens} generations, {hours_used:.2f} sim h "
               f"of training, {stepped / 36_000:.2f} h stepped, in {wall:.1f} s (cpu {cpu:.1f} s) "
-              f"= {rate:.1f} sim h / wall min; 700 h would take {TARGET_HOURS / rate:.1f} min",
-              flush=True)
+              f"= {rate:.1f} sim h / wall min; 700 h would take {TARGET_HOURS / rate:.1f} min "
+              f"(playing {t_play:.1f} s, NEAT reproduction {t_neat:.1f} s)", flush=True)
     if pool is not None:
         pool.shutdown()
     if not args.no_reference:
