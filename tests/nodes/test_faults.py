@@ -31,9 +31,13 @@ def wait_for(condition, timeout_s, what):
 
 
 def test_keeper_says_it_waits_for_a_gone_simulator_and_gives_up(procs):
-    keeper = procs.keeper(0, "--policy", "hand_coded", "--simulator-timeout", "8")
     others = [procs.keeper(k, "--policy", "hand_coded") for k in (1, 2)]
-    procs.sim("--seed", "2", "--episodes", "2").result(300)
+    sim = procs.sim("--seed", "2", "--episodes", "2")
+    # keeper_0's 8 s also bound its joining: start it once the simulator is up and waiting for
+    # it (a loaded machine can take longer than 8 s to start the simulator)
+    wait_for(lambda: "waiting for" in procs.log(sim.proc), 300, "the simulator to wait")
+    keeper = procs.keeper(0, "--policy", "hand_coded", "--simulator-timeout", "8")
+    sim.result(300)
     assert keeper.wait(300) == 1  # gave up by itself, non-zero
     log = procs.log(keeper)
     assert "waiting for the simulator's states on /keepaway/keeper_0/state" in log
