@@ -91,6 +91,8 @@ def test_ament_prefix_path_is_searched_first(any_ros2, tmp_path):
 @pytest.mark.slow
 def test_experiment_with_its_default_process_pool(any_ros2, tmp_path):
     """The default --workers (all cores) starts spawned workers, which import the launcher."""
+    if _TOOLS is not None and not ros2_tools.is_real_ros2(pathlib.Path(any_ros2.exe)):
+        pytest.skip("both ros2s start the same launcher: checked once, with the real ros2cli")
     out = tmp_path / "exp"
     result = any_ros2("run", "keepaway", "experiment", "complexification", "--quick",
                       "--limit", "2", "--quiet", "--out", str(out), timeout=900)
