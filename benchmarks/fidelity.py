@@ -2,7 +2,7 @@
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
                                    [--ut-takers] [--int-commands] [--fastest-with-takers]
-                                   [--no-v9] [--no-ablation]
+                                   [--say-hear] [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
@@ -256,12 +256,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--fastest-with-takers", action="store_true",
                    help="every row with KeepawayParams.ut_fastest_with_takers True (the takers "
                         "counted in the keepers' fastest-to-ball, createInterceptFeatures)")
+    p.add_argument("--say-hear", action="store_true",
+                   help="every row with KeepawayParams.ut_say_hear True (the UT players' say / "
+                        "hear messages: the ball's BallInfo; needs --perception server/exact)")
     p.add_argument("--no-v9", action="store_true", help="skip the v9 table")
     p.add_argument("--no-ablation", action="store_true")
     p.add_argument("--write", metavar="MARKDOWN", help="replace the fidelity section there")
     args = p.parse_args(argv)
     if args.episodes < 2:
         print(f"fidelity: error: --episodes must be >= 2, got {args.episodes}", file=sys.stderr)
+        return 2
+    if args.say_hear and args.perception == "full":
+        print("fidelity: error: --say-hear needs --perception server or exact (with \"full\" "
+              "every player acts on the true state)", file=sys.stderr)
         return 2
     BASE["perception"] = args.perception
     if args.ut_takers:
@@ -270,6 +277,8 @@ def main(argv: list[str] | None = None) -> int:
         BASE["ut_int_commands"] = True
     if args.fastest_with_takers:
         BASE["ut_fastest_with_takers"] = True
+    if args.say_hear:
+        BASE["ut_say_hear"] = True
     t0 = time.perf_counter()
     out = []
     s19, full = server19_table(args.episodes, args.seed)
@@ -292,7 +301,8 @@ def main(argv: list[str] | None = None) -> int:
     head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed} "
             f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}"
             f"{' --int-commands' if args.int_commands else ''}"
-            f"{' --fastest-with-takers' if args.fastest_with_takers else ''}` "
+            f"{' --fastest-with-takers' if args.fastest_with_takers else ''}"
+            f"{' --say-hear' if args.say_hear else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
             f"within {100 * MEAN_TOL:.0f} %, ball-out share within {OUT_TOL_PP:.0f} pp.")

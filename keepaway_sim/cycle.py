@@ -14,7 +14,9 @@ from numba import njit
 
 from keepaway_sim import layout as L
 from keepaway_sim.behaviour import keeper_commands, taker_commands
-from keepaway_sim.perception import LOC_SIZE, perceive, perceive_late, perceive_reset
+from keepaway_sim.hear import hear_messages, say_messages
+from keepaway_sim.perception import (LOC_SIZE, mark_deciders, perceive, perceive_late,
+                                     perceive_reset)
 from keepaway_sim.physics import apply_commands, move_all, resolve_collisions
 from keepaway_sim.referee import referee_check, reset_world, update_control
 
@@ -114,6 +116,11 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
         carg2[i] = 0.0
     keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, carg1, carg2)
     taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2)
+    # KeepawayParams.ut_say_hear: each player's message, made from its world model as it decided
+    say_hear = pr[L.UT_SAY_HEAR] > 0.0 and int(pr[L.PERCEPTION]) != L.PERCEPTION_FULL
+    if say_hear:
+        say_messages(wpos, wvel, wbody, wconf, wloc, ist[L.TOTAL_CYCLES], n, m, pr, ctype,
+                     carg1, carg2)
     see_off = off + int(pr[L.SEE_NOISE_OFF])
     perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
                   see_off)
@@ -136,3 +143,6 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     update_control(pos, ist, n, m, pr)
     perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
              see_off, ctype, carg1, carg2)
+    if say_hear:  # heard in the next cycle, after its sense / see updates (updateAll)
+        hear_messages(wpos, wvel, wconf, wloc, ist[L.TOTAL_CYCLES], n, m)
+        mark_deciders(ist, wpos, n, m, pr)

@@ -77,7 +77,8 @@ WM_COLLISION = 58        # perception.py: UT collision detection after sense_bod
 WM_LOCALISATION = 59     # perception.py: UT particle-filter localisation from the flags
 UT_INT_COMMANDS = 60     # cycle.py: the UT players send whole-number command arguments
 UT_FASTEST_WITH_TAKERS = 61  # behaviour.py: takers counted in the keepers' "fastest"
-N_PARAMS = 62
+UT_SAY_HEAR = 62         # hear.py: the UT players' say / hear messages (BallInfo)
+N_PARAMS = 63
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

@@ -244,6 +244,17 @@ class KeepawayParams:
     where that taker gets it soonest (getFastestInSetTo(OBJECT_SET_TEAMMATES, posObj, 0, 0)).
     False: the takers are not counted (the first keeper to reach the rolling ball goes).
     Off by default (docs/benchmarks.md, "The hand-coded keepers' decision path")."""
+    ut_say_hear: bool = False
+    """World models (perception "server"/"exact") take the UT players' say / hear messages
+    (tjpalmer/keepaway KeepawayPlayer::makeSayMessage, WorldModelSayMsgTypes.cc WMBallInfo;
+    rcssserver audio.cpp; sources in hear.py): every player says its ball belief each cycle, a
+    kicker its own prediction of a kick that sends the ball away, a holder the ball with zero
+    velocity, in the UT one-character encoding (1.45 / 0.93 m, 0.074 m/cycle steps); each hears
+    one teammate's message at random in the next cycle and takes its ball if its own change
+    information is older than 3 cycles (or than the message, with a velocity more than 0.3
+    off) and the ball is beyond 3 m. OppPos and OurPos are not modelled (hear.py says why).
+    False: no messages. Off by default (docs/benchmarks.md, "The UT players' say / hear
+    messages")."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

@@ -415,7 +415,10 @@ def _far(qd, far_length, too_far_length):
 N_PARTICLES = 100                  # WorldModel.h iNrParticlesAgent
 LOC_PREV = 2 * N_PARTICLES         # wloc row: particle i at [2i], [2i+1]; then prev_vel x, y
 LOC_RNG = LOC_PREV + 2             # the agent's drand48 state (an int < 2**48, exact in float64)
-LOC_SIZE = LOC_RNG + 1
+LOC_BALL_CHG = LOC_RNG + 1         # cycle of its last see with the ball's change fields (hear.py)
+LOC_MSG = LOC_BALL_CHG + 1         # its say message of this cycle (hear.py, MSG_SIZE slots)
+MSG_SIZE = 5                       # BallInfo or not (cycleno + 1, 0: none), x, y, vx, vy
+LOC_SIZE = LOC_MSG + MSG_SIZE
 QUANTIZE_STEP_L = 0.01             # server quantize_step_l (landmarks)
 LOC_ANG_TOL = 1.0                  # checkParticlesAgent: 0.5 deg neck + 0.5 deg flag direction
 TAN_LOC_ANG_TOL = math.tan(LOC_ANG_TOL * math.pi / 180.0)
@@ -679,7 +682,8 @@ def localise(wl, x0, y0, face, neck_deg, svx, svy, pr):
 def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise, off, exact):
     """updateAfterSeeMessage of agent a for the true state (pos, vel, body): see the module
     docstring. noise[off + a*(2P-1) ...]: its far-object uniforms (ball, then 2 per player);
-    wloc[a]: its localisation particles (KeepawayParams.wm_localisation)."""
+    wloc[a]: its localisation particles (KeepawayParams.wm_localisation). Returns True if the
+    see gave the ball's change fields (UvA setTimeChangeInformation, read by hear.py)."""
     p = n + m
     ball = p
     wp = wpos[a]
@@ -785,7 +789,8 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
     wconf[a, ball] = 1.0
     vx = wv[ball, 0]
     vy = wv[ball, 1]
-    if exact or _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) <= noise[u0]:
+    chg = exact or _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) <= noise[u0]
+    if chg:
         dchg, achg = change_fields(rx, ry, d, qd, vel[ball, 0] - vel[a, 0],
                                    vel[ball, 1] - vel[a, 1], exact)
         w = achg * DEG * qd
@@ -816,6 +821,7 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
         vy *= pr[L.BALL_SPEED_MAX] / s
     wv[ball, 0] = vx
     wv[ball, 1] = vy
+    return chg
 
 
 @njit(cache=True)
@@ -839,8 +845,9 @@ def perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphas
     t = ist[L.TOTAL_CYCLES]
     for a in range(n + m):
         if sees_late(wphase[a], t):
-            see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
-                       off, mode == L.PERCEPTION_EXACT)
+            if see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
+                          off, mode == L.PERCEPTION_EXACT):
+                wloc[a, LOC_BALL_CHG] = t
 
 
 @njit(cache=True)
@@ -859,9 +866,9 @@ def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wl
             see = sees_now(wphase[a], t)
             sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ctype,
                          carg1, carg2, not see, exact)
-            if see:
-                see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
-                           off, exact)
+            if see and see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc,
+                                  noise, off, exact):
+                wloc[a, LOC_BALL_CHG] = t
     mark_deciders(ist, wpos, n, m, pr)
 
 
@@ -883,6 +890,7 @@ def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wpha
             for a in range(p):
                 wphase[a] = min(int(noise[base + a] * N_PHASES), N_PHASES - 1)
                 init_particles_at(wloc[a], pos[a, 0], pos[a, 1])
+                wloc[a, LOC_BALL_CHG] = ist[L.TOTAL_CYCLES]
         mark_deciders(ist, wpos, n, m, pr)
         return
     no_cmd = np.zeros(p, dtype=np.int64)
@@ -898,4 +906,5 @@ def set_world_models(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wl
     copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf)
     for a in range(n + m):
         init_particles_at(wloc[a], pos[a, 0], pos[a, 1])
+        wloc[a, LOC_BALL_CHG] = ist[L.TOTAL_CYCLES]
     mark_deciders(ist, wpos, n, m, pr)
