@@ -2,7 +2,7 @@
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
                                    [--ut-takers] [--int-commands] [--fastest-with-takers]
-                                   [--say-hear] [--no-v9] [--no-ablation]
+                                   [--say-hear] [--policy hand_coded] [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
@@ -157,7 +157,8 @@ def fmt(s: Stats) -> str:
             f"{s.p10:.1f} / {s.p90:.1f} | {s.out_pct:.1f} %")
 
 
-def server19_table(episodes: int, seed: int) -> tuple[list[str], dict[str, Stats]]:
+def server19_table(episodes: int, seed: int,
+                   policy: str | None = None) -> tuple[list[str], dict[str, Stats]]:
     task = TaskConfig(3, 2, 20.0, "server19")
     lines = ["| policy | ours: mean [95% CI] (s) | median | p10 / p90 | ball out | real server: "
              "mean +- s.e.m. (episodes) | median | ball out | mean off by | ball out off by |"
@@ -165,6 +166,8 @@ def server19_table(episodes: int, seed: int) -> tuple[list[str], dict[str, Stats
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     full = {}
     for ref in REAL_SERVER19:
+        if policy is not None and ref.policy != policy:
+            continue
         s = measure(task, ref.policy, episodes, seed)
         full[ref.policy] = s
         dm = (s.mean - ref.mean_s) / ref.mean_s
@@ -259,6 +262,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--say-hear", action="store_true",
                    help="every row with KeepawayParams.ut_say_hear True (the UT players' say / "
                         "hear messages: the ball's BallInfo; needs --perception server/exact)")
+    p.add_argument("--policy", choices=[r.policy for r in REAL_SERVER19],
+                   help="only this row of the server19 table (with --ut-takers a frozen game "
+                        "in another row cannot stall it); needs --no-ablation")
     p.add_argument("--no-v9", action="store_true", help="skip the v9 table")
     p.add_argument("--no-ablation", action="store_true")
     p.add_argument("--write", metavar="MARKDOWN", help="replace the fidelity section there")
@@ -269,6 +275,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.say_hear and args.perception == "full":
         print("fidelity: error: --say-hear needs --perception server or exact (with \"full\" "
               "every player acts on the true state)", file=sys.stderr)
+        return 2
+    if args.policy and not args.no_ablation:
+        print("fidelity: error: --policy needs --no-ablation (the ablation compares all three "
+              "rows)", file=sys.stderr)
         return 2
     BASE["perception"] = args.perception
     if args.ut_takers:
@@ -281,7 +291,7 @@ def main(argv: list[str] | None = None) -> int:
         BASE["ut_say_hear"] = True
     t0 = time.perf_counter()
     out = []
-    s19, full = server19_table(args.episodes, args.seed)
+    s19, full = server19_table(args.episodes, args.seed, args.policy)
     out += ["#### `server19` preset beside the real server (3v2, 20 m)", "", *s19, ""]
     print("\n".join(out), flush=True)
     print("longest episode: " + ", ".join(f"{k} {v.longest:.1f} s" for k, v in full.items()),
@@ -302,7 +312,8 @@ def main(argv: list[str] | None = None) -> int:
             f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}"
             f"{' --int-commands' if args.int_commands else ''}"
             f"{' --fastest-with-takers' if args.fastest_with_takers else ''}"
-            f"{' --say-hear' if args.say_hear else ''}` "
+            f"{' --say-hear' if args.say_hear else ''}"
+            f"{f' --policy {args.policy}' if args.policy else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
             f"within {100 * MEAN_TOL:.0f} %, ball-out share within {OUT_TOL_PP:.0f} pp.")

@@ -31,9 +31,13 @@ Sources (read through the project's search tool), once for this module:
   confidence (getTimeFromConfidence).
 Not modelled: OurPos does nothing in the UT code (processPlayerMessage decodes with the
 hearer's own number as the sender, so WMOurPos::process updates the agent itself, which
-processPerfectHearInfo refuses); OppPos (confidence 0.98) replaces only a belief not seen for 2
-cycles, which with unrestricted vision happens only for players beyond 20 m whose number the
-see left out; messages said in an episode's last cycle reach the state before the reset.
+processPerfectHearInfo refuses), but it is added whenever the speaker's own confidence is above
+player_high_conf_thr 0.92 (always, with a see every cycle or two), so every teammate says
+something each cycle (ActHandler::sendCommands drops only an empty string) and the one heard is
+uniform over all teammates, a message without BallInfo included, as hear_messages draws; OppPos
+(confidence 0.98) replaces only a belief not seen for 2 cycles, which with unrestricted vision
+happens only for players beyond 20 m whose number the see left out; messages said in an
+episode's last cycle reach the state before the reset.
 """
 
 from __future__ import annotations
