@@ -2,6 +2,9 @@
 # 500 simulated hours of on-line NEAT after transfer (Figure 5's x axis) and a no-transfer arm
 # run to 1,000 h, so that "about 700 h to 14.0 s without transfer", "under 100 h in total with
 # ORT" and "best 15.0 s, better than NEAT without transfer in 1,000 h" can be read off.
+# On-line NEAT plays each generation's genomes at once in the kernel (population_parallel: genome
+# j on a game of its own; the same algorithm as turn-taking on one game, 2-2.7x faster:
+# docs/benchmarks.md, "Population-parallel NEAT").
 # Not shipped as a named scenario (run it by path): one trial is about 1,500 simulated hours of
 # NEAT plus each generation's champion over 1,000 episodes (about 2.8x a generation's own
 # cycles, played in the batched kernel), i.e. several CPU hours per trial on this project's
@@ -27,9 +30,11 @@ arms:
     collect: {tuples: 1000, learning: false, keepers: [0]}         # paper: one keeper, 1,000
     method: value_to_policy
     method_params: {generations: 100, holdout: 0.0}   # paper: 100 generations, all tuples
-    target: {representation: neat, task: 3v2, hours: 500.0, shared: true}    # Figure 5: 500 h
+    target: {representation: neat, task: 3v2, hours: 500.0, shared: true,    # Figure 5: 500 h
+             population_parallel: true}
   - name: neat
-    target: {representation: neat, task: 3v2, hours: 1000.0, shared: true}   # paper: 1,000 h
+    target: {representation: neat, task: 3v2, hours: 1000.0, shared: true,   # paper: 1,000 h
+             population_parallel: true}
 comparisons:
   - {transfer: rbf_to_neat, baseline: neat}
 claims:
