@@ -21,6 +21,8 @@ import sys
 import time
 from pathlib import Path
 
+import numba
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from keeper_agents.neat_generations import (assign_and_advance, play_generation,  # noqa: E402
@@ -60,7 +62,6 @@ def main(argv: list[str] | None = None) -> int:
     if not paths or any(x not in ("kernel", "kernel-1", "per-cycle") for x in paths):
         p.error(f"--paths takes kernel, kernel-1 and/or per-cycle, got {args.paths!r}")
     if args.threads:
-        import numba
         numba.set_num_threads(args.threads)
     task = TaskConfig()
     params = {"pop_size": args.pop, "episodes_per_genome": args.episodes}
@@ -73,7 +74,6 @@ def main(argv: list[str] | None = None) -> int:
     pool = worker_pool(args.workers) if args.workers > 1 else None
     if pool is not None:  # start the workers (and load the kernels there) outside the timing
         list(pool.map(_warm, range(args.workers)))
-    import numba
     rates = {}
     threads = numba.get_num_threads()
     for path in paths:
