@@ -55,6 +55,19 @@ def test_the_paper_scale_neat_scenario_has_the_papers_horizons():
     assert {c.metric for c in shipped.claims} == set(papers)  # the same claims, shorter run
 
 
+def test_the_episodes_per_genome_sensitivity_run_differs_only_in_that():
+    """Its two arms are the paper-scale NEAT baseline with 5 and 25 episodes per genome."""
+    sc = load(str(SCENARIO_DIR / "paper_scale" / "neat_episodes_per_genome.yaml"))
+    a, b = (to_dict(sc)["arms"][i]["target"] for i in (0, 1))
+    assert (a["params"].pop("episodes_per_genome"), b["params"].pop("episodes_per_genome")) \
+        == (25, 5)
+    assert a == b and a["hours"] == 300.0 and a["population_parallel"]
+    paper = {x.name: x for x in load(str(SCENARIO_DIR / "paper_scale"
+                                         / "ort_value_policy_paper.yaml")).arms}["neat"]
+    assert paper.target.params.get("episodes_per_genome", 5) == 5
+    assert sc.champion_episodes == 1000 and not sc.claims
+
+
 def mutate(path: list, value):
     data = base()
     node = data
