@@ -54,7 +54,7 @@ def _keeper_pass(i, a, n, m, pos, vel, body, ist, mates, pr, ctype, carg1, carg2
     ist[L.PASS_TARGET] = a if pr[L.UT_FOLLOW_THROUGH] > 0.0 else target
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2):
     """HoldBall by keeper i."""
     if pr[L.UT_HOLD] > 0.0:
@@ -128,7 +128,7 @@ def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, 
             _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr):
     if pr[L.UT_MOVE] > 0.0:
         ut_get_open(i, n, m, fx, fy, pos, vel, body, ctype, carg1, carg2, pr)
@@ -242,7 +242,7 @@ def _taker_commands_view(pos, vel, body, n, m, pr, ctype, carg1, carg2, only):
             _taker_intercept(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
     """holdBall(0.3) by taker j."""
     if pr[L.UT_HOLD] > 0.0:
@@ -253,7 +253,7 @@ def _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
                   ball, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _taker_intercept(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
     """intercept(false) by taker j (n keepers)."""
     if pr[L.UT_INTERCEPT] > 0.0:
@@ -264,7 +264,7 @@ def _taker_intercept(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball):
             face_point(j, pos[ball, 0], pos[ball, 1], pos, vel, body, ctype, carg1, carg2, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ut_taker_commands(pos, vel, body, n, m, pr, ctype, carg1, carg2):
     """KeepawayPlayer::taker for every taker (_ut_taker)."""
     for j in range(n, n + m):

@@ -115,31 +115,31 @@ def mark_deciders(ist, wpos, n, m, pr):
 
 
 # ---- the server's quantisation ----
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def quantize(v, q):
     """Server Quantize: rint(v / q) * q (rint rounds half to even)."""
     return np.rint(v / q) * q
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def quant_dist(d, qstep):
     """Distance as the server sends it: Quantize(exp(Quantize(log(d + EPS), qstep)), 0.1)."""
     return quantize(math.exp(quantize(math.log(d + SERVER_EPS), qstep)), DIST_ROUND)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def quant_deg(rad):
     """Direction as the server sends it (Rad2IDegRound): whole degrees, rounded."""
     return np.rint(rad / DEG)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def trunc_deg(rad):
     """sense_body speed direction (Rad2IDeg): whole degrees, truncated towards zero."""
     return float(int(rad / DEG))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def change_fields(rx, ry, d, qd, rvx, rvy, exact):
     """dist_chg, dir_chg (deg) of an object at relative (rx, ry), true distance d, sent
     distance qd, relative velocity (rvx, rvy) (VisualSenderPlayerV1::calcVel)."""
@@ -155,7 +155,7 @@ def change_fields(rx, ry, d, qd, rvx, rvy, exact):
     return qd * quantize(dist_chg / d, CHG_STEP), dir_chg
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sees_now(phase, t):
     """True if a player of this phase gets a see of cycle t's state before deciding in t."""
     c = t % 3
@@ -166,14 +166,14 @@ def sees_now(phase, t):
     return phase == 2 or phase == 3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sees_late(phase, t):
     """True if its see of cycle t's state arrives after t's decision (phase 1, cycle B)."""
     return phase == 1 and t % 3 == 1
 
 
 # ---- sense_body ----
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sensed_velocity(a, pos, vel, body, wbody, exact):
     """Agent a's own velocity from sense_body: quantised speed, direction truncated to degrees
     relative to its face, made global with its believed neck angle."""
@@ -189,7 +189,7 @@ def sensed_velocity(a, pos, vel, body, wbody, exact):
     return speed * math.cos(th), speed * math.sin(th)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def fastest_opponent(a, n, m, wpos, wvel, wbody, pr):
     """Opponent of player a that reaches the ball soonest in a's world model."""
     first = n if a < n else 0
@@ -204,7 +204,7 @@ def fastest_opponent(a, n, m, wpos, wvel, wbody, pr):
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sgn(x):
     """UvA sign(): 1 for x > 0, else -1."""
     return 1 if x > 0.0 else -1
@@ -359,7 +359,7 @@ _EXP_LO = -240
 EXP_Q = np.array([math.exp(k * QUANTIZE_STEP) for k in range(_EXP_LO, 80)])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _wrap(a):
     """norm_angle for |a| < 3 pi without a floating modulo."""
     if a >= math.pi:
@@ -369,7 +369,7 @@ def _wrap(a):
     return a
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _quant_dist_fast(d):
     """quant_dist(d, QUANTIZE_STEP) with the exp looked up (the same value)."""
     k = int(np.rint(math.log(d + SERVER_EPS) / QUANTIZE_STEP))
@@ -378,7 +378,7 @@ def _quant_dist_fast(d):
     return np.rint(EXP_Q[k - _EXP_LO] / DIST_ROUND) * DIST_ROUND
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _look(pos, a, j, ba, neck, neck_deg, exact):
     """What a's see says about object j: relative offset, true and sent distance, sent
     direction (cos/sin relative to the neck and global with the believed neck)."""
@@ -395,7 +395,7 @@ def _look(pos, a, j, ba, neck, neck_deg, exact):
             COS_DEG[g], SIN_DEG[g])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _far(qd, far_length, too_far_length):
     """The server's probability of leaving a field out at sent distance qd."""
     return (qd - far_length) / (too_far_length - far_length)

@@ -24,7 +24,7 @@ CMD_KICK = 3
 DEG = math.pi / 180.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def norm_angle(a):
     """Wrap an angle in radians to [-pi, pi)."""
     x = a + math.pi
@@ -33,13 +33,13 @@ def norm_angle(a):
     return x % (2.0 * math.pi) - math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def clamp(x, lo, hi):
     """Clip x to [lo, hi]."""
     return lo if x < lo else (hi if x > hi else x)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kick_rate(px, py, body, bx, by, pr):
     """Ball acceleration per unit power: kick_power_rate*(1 - .25 dir_diff/pi - .25 gap/margin).
 
@@ -57,7 +57,7 @@ def kick_rate(px, py, body, bx, by, pr):
                                     - 0.25 * gap / pr[L.KICKABLE_MARGIN])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kick_accel(px, py, body, bx, by, power, direction_deg, pr):
     """Ball acceleration of kick(power, direction): along body + direction; 0 if not kickable."""
     power = clamp(power, pr[L.MIN_POWER], pr[L.MAX_POWER])
@@ -94,7 +94,7 @@ def kick_noise(px, py, body, bx, by, bvx, bvy, power, u0, u1, pr):
     return r * math.cos(th), r * math.sin(th)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dash_accel(body, power, pr):
     """Player acceleration of dash(power): effort * power * dash_power_rate along the body.
 
@@ -106,7 +106,7 @@ def dash_accel(body, power, pr):
     return a * math.cos(body), a * math.sin(body)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def turn_angle(moment_deg, vx, vy, u, pr):
     """Body rotation (rad) of turn(moment): moment*(1 + rand) / (1 + inertia_moment*|v|)."""
     moment = clamp(moment_deg, pr[L.MIN_MOMENT], pr[L.MAX_MOMENT]) * DEG

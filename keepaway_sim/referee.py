@@ -70,7 +70,7 @@ def reset_world(pos, vel, body, ist, noise, off, n, m, pr):
     update_control(pos, ist, n, m, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kickable(pos, i, ball, pr):
     """True if player i has the ball within its kickable distance."""
     dx = pos[ball, 0] - pos[i, 0]

@@ -20,7 +20,7 @@ INTERCEPT_HORIZON = 60  # cycles looked ahead when predicting where a player mee
 MIN_TURN_THRESHOLD = 12.0 * DEG  # body error below which a player dashes instead of turning
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def set_turn_to(i, angle, vel, ctype, carg1, carg2, pr):
     """Turn player i by ``angle`` (rad) relative to its body, pre-compensating for inertia."""
     speed = math.sqrt(vel[i, 0] ** 2 + vel[i, 1] ** 2)
@@ -30,7 +30,7 @@ def set_turn_to(i, angle, vel, ctype, carg1, carg2, pr):
     carg2[i] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def face_point(i, tx, ty, pos, vel, body, ctype, carg1, carg2, pr):
     """Turn player i toward (tx, ty) when its body is more than 10 degrees off; else do nothing."""
     ang = norm_angle(math.atan2(ty - pos[i, 1] - vel[i, 1], tx - pos[i, 0] - vel[i, 0]) - body[i])
@@ -122,7 +122,7 @@ def kick_with_accel(i, ax, ay, pos, body, ctype, carg1, carg2, n_players, pr):
     carg2[i] = norm_angle(math.atan2(ay, ax) - body[i]) / DEG
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def max_kick_accel(i, pos, body, n_players, pr):
     """Largest ball acceleration player i can give this cycle (0 if not kickable)."""
     ball = n_players
@@ -308,7 +308,7 @@ MAX_TEAMMATES = 11
 EPS = 0.0001                 # UvA EPSILON
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_dash_state(power, px, py, vx, vy, direction, pr):
     """predictStateAfterDash: (x, y, vx, vy) after a noise-free dash of ``power``."""
     return _dash_cs(power, px, py, vx, vy, math.cos(direction), math.sin(direction), pr)
@@ -316,7 +316,7 @@ def ut_dash_state(power, px, py, vx, vy, direction, pr):
 
 # The *_cs variants take (and pass on) the cosine and sine of the body angle, so the prediction
 # loops compute them once per body angle instead of in every step (the same values).
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dash_cs(power, px, py, vx, vy, c, s_, pr):
     """ut_dash_state with the direction's cos c and sin s_ given."""
     a = power * pr[L.DASH_POWER_RATE] * pr[L.EFFORT]
@@ -331,21 +331,21 @@ def _dash_cs(power, px, py, vx, vy, c, s_, pr):
     return px, py, vx * pr[L.PLAYER_DECAY], vy * pr[L.PLAYER_DECAY]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_angle_for_turn(ang, speed, pr):
     """getAngleForTurn: turn moment (degrees) that turns the body by ``ang`` (rad)."""
     return clamp(ang / DEG * (1.0 + pr[L.INERTIA_MOMENT] * speed), pr[L.MIN_MOMENT],
                  pr[L.MAX_MOMENT])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_turn_state(moment, px, py, vx, vy, b, pr):
     """predictStateAfterTurn: (x, y, vx, vy, body) after turn(moment) (then rolling)."""
     px, py, vx, vy, b, _, _ = _turn_cs(moment, px, py, vx, vy, b, pr)
     return px, py, vx, vy, b
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _turn_cs(moment, px, py, vx, vy, b, pr):
     """ut_turn_state, also returning the new body angle's cos and sin."""
     b = norm_angle(b + moment * DEG / (1.0 + pr[L.INERTIA_MOMENT] * math.sqrt(vx * vx + vy * vy)))
@@ -355,7 +355,7 @@ def _turn_cs(moment, px, py, vx, vy, b, pr):
     return px, py, vx, vy, b, c, s_
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_apply(ct, arg, px, py, vx, vy, b, pr):
     """predictStateAfterCommand for a dash or turn (anything else: rolling)."""
     px, py, vx, vy, b, _, _ = _apply_cs(ct, arg, px, py, vx, vy, b, math.cos(b), math.sin(b),
@@ -363,7 +363,7 @@ def ut_apply(ct, arg, px, py, vx, vy, b, pr):
     return px, py, vx, vy, b
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _apply_cs(ct, arg, px, py, vx, vy, b, c, s_, pr):
     """ut_apply with the body's cos c and sin s_; returns the new state and its cos, sin."""
     if ct == CMD_TURN:
@@ -373,7 +373,7 @@ def _apply_cs(ct, arg, px, py, vx, vy, b, c, s_, pr):
     return px, py, vx, vy, b, c, s_
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_power_for_dash(rx, ry, b, vx, vy, cycles, pr):
     """getPowerForDash: power to cover the body-axis part of (rx, ry) in ``cycles`` cycles.
 
@@ -382,7 +382,7 @@ def ut_power_for_dash(rx, ry, b, vx, vy, cycles, pr):
     return _power_cs(rx, ry, math.cos(b), math.sin(b), vx, vy, cycles, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _power_cs(rx, ry, c, s, vx, vy, cycles, pr):
     """ut_power_for_dash with the body's cos c and sin s given."""
     d = rx * c + ry * s
@@ -396,7 +396,7 @@ def _power_cs(rx, ry, c, s, vx, vy, cycles, pr):
     return clamp(acc / (pr[L.DASH_POWER_RATE] * pr[L.EFFORT]), pr[L.MIN_POWER], pr[L.MAX_POWER])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     """predictCommandTurnTowards: (True, moment) of the first turn toward (tx, ty), or (False, 0).
 
@@ -407,7 +407,7 @@ def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
                             math.sin(b), pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, pr):
     """ut_turn_towards with the body's cos cb and sin sb_ given."""
     qx = px
@@ -453,13 +453,13 @@ def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, pr):
     return turn > 0, first
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_move_command(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     """predictCommandToMoveToPos: (CMD_TURN, moment) or (CMD_DASH, power) toward (tx, ty)."""
     return _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, math.cos(b), math.sin(b), pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr):
     """ut_move_command with the body's cos cb and sin sb given."""
     turn, moment = _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr)
@@ -468,7 +468,7 @@ def _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr):
     return CMD_DASH, _power_cs(tx - px, ty - py, cb, sb, vx, vy, cycles, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_cycles_for_distance(dist, speed, pr):
     """predictNrCyclesForDistance: full-power dashes (from ``speed``) to come within kickable."""
     prev = -1.0
@@ -486,7 +486,7 @@ def ut_cycles_for_distance(dist, speed, pr):
     return max(0, c)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_cycles_to_point(k, tx, ty, own, pos, vel, body, pr):
     """predictNrCyclesToPoint: cycles player k needs to come within kickable of (tx, ty).
 
@@ -539,7 +539,7 @@ def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
     return c
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_ball_after(t, pos, vel, ball, pr):
     """predictPosAfterNrCycles(OBJECT_BALL, t): noise-free rolling ball position."""
     d = pr[L.BALL_DECAY]
@@ -547,7 +547,7 @@ def ut_ball_after(t, pos, vel, ball, pr):
     return pos[ball, 0] + vel[ball, 0] * f, pos[ball, 1] + vel[ball, 1] * f
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_in_field(x, y):
     """WorldModel::isInField: inside the 105 m x 68 m pitch."""
     return abs(x) < PITCH_HALF_LENGTH and abs(y) < PITCH_HALF_WIDTH
@@ -680,7 +680,7 @@ def ut_turn_body_to_point(i, tx, ty, cycles, pos, vel, body, ctype, carg1, carg2
     carg2[i] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_dash_to_point(i, tx, ty, cycles, pos, vel, body, ctype, carg1, carg2, pr):
     """dashToPoint: dash with getPowerForDash toward (tx, ty) (negative: backwards / brake)."""
     ctype[i] = CMD_DASH
@@ -732,7 +732,7 @@ CLOSE_OPP_DIST = 3.0         # ... an opponent this close to the agent: take the
 CLOSE_STEPS = 3              # predictCommandToInterceptBall uses socClose below 3 cycles
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _turn_moment_to(tx, ty, cycles, px, py, vx, vy, b, pr):
     """The moment turnBodyToPoint(target, cycles) sends (direction seen from the position
     ``cycles`` ahead, compensated for the current speed)."""
@@ -887,7 +887,7 @@ def ut_intercept_close(i, side, opp_first, opp_count, pos, vel, body, ball, pr):
 TRAVEL_SLACK = 1e-6           # metres added to ut_max_travel against rounding
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_travel_rate(pr):
     """w = a / (1 - decay) of ut_max_travel (0 when the decay is not in (0, 1))."""
     d = pr[L.PLAYER_DECAY]
@@ -897,7 +897,7 @@ def ut_travel_rate(pr):
         pr[L.DASH_POWER_RATE] * pr[L.EFFORT]) / (1.0 - d)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_max_travel(r, speed, dr, w, pr):
     """Upper bound on the distance a player at ``speed`` covers in its next r predicted moves
     (ut_dash_state / ut_turn_state); dr = decay^r (rounding allowed), w = ut_travel_rate(pr).
@@ -913,7 +913,7 @@ def ut_max_travel(r, speed, dr, w, pr):
     return bound
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rolled_out(t, x0, y0, x1, y1, x2, y2, x3, y3, x4, y4):
     """The position rolled out t cycles without commands, from the roll-outs 0..4 (the same
     for every t >= 4)."""
@@ -1008,7 +1008,7 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
     return first
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_kick(i, power, ang, ctype, carg1, carg2):
     """Kick command: power, direction ``ang`` (rad, relative to the body)."""
     ctype[i] = CMD_KICK
@@ -1101,7 +1101,7 @@ def ut_kick_ball_close_to_body(i, ang, ratio, pos, vel, body, ctype, carg1, carg
     ut_kick(i, power, math.atan2(sy, sx) - body[i], ctype, carg1, carg2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_kick_speed_to_travel(dist, end_speed, pr):
     """getKickSpeedToTravel: first speed of a ball that covers ``dist`` and then has about
     ``end_speed``: end * (1/decay)^n, n the rounded length of the geometric series."""

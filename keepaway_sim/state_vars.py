@@ -36,17 +36,17 @@ def sort_by_distance(pos, k, first, count, skip, out):
     return c
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dist(pos, a, b):
     return math.sqrt((pos[a, 0] - pos[b, 0]) ** 2 + (pos[a, 1] - pos[b, 1]) ** 2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _dist_c(pos, a):
     return math.sqrt(pos[a, 0] ** 2 + pos[a, 1] ** 2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _angle_at(pos, apex, a, b):
     """Angle a-apex-b in degrees, 0..180."""
     ax = pos[a, 0] - pos[apex, 0]
