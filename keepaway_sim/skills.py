@@ -309,49 +309,69 @@ EPS = 0.0001                 # UvA EPSILON
 
 
 @njit(cache=True, inline="always")
+def move_params(pr):
+    """The server parameters the move predictions read, as a tuple: passed by value, so the
+    prediction loops hold no reference to the ``pr`` array (numba counts those atomically)."""
+    return (pr[L.DASH_POWER_RATE], pr[L.EFFORT], pr[L.PLAYER_SPEED_MAX], pr[L.PLAYER_DECAY],
+            pr[L.INERTIA_MOMENT], pr[L.MIN_MOMENT], pr[L.MAX_MOMENT], pr[L.KICKABLE_DIST],
+            pr[L.MIN_POWER], pr[L.MAX_POWER])
+
+
+# indices into move_params
+M_DASH_RATE, M_EFFORT, M_SPEED_MAX, M_DECAY, M_INERTIA, M_MIN_MOMENT, M_MAX_MOMENT, M_KICK, \
+    M_MIN_POWER, M_MAX_POWER = range(10)
+
+
+@njit(cache=True, inline="always")
 def ut_dash_state(power, px, py, vx, vy, direction, pr):
     """predictStateAfterDash: (x, y, vx, vy) after a noise-free dash of ``power``."""
-    return _dash_cs(power, px, py, vx, vy, math.cos(direction), math.sin(direction), pr)
+    return _dash_cs(power, px, py, vx, vy, math.cos(direction), math.sin(direction),
+                    move_params(pr))
 
 
 # The *_cs variants take (and pass on) the cosine and sine of the body angle, so the prediction
 # loops compute them once per body angle instead of in every step (the same values).
 @njit(cache=True, inline="always")
-def _dash_cs(power, px, py, vx, vy, c, s_, pr):
-    """ut_dash_state with the direction's cos c and sin s_ given."""
-    a = power * pr[L.DASH_POWER_RATE] * pr[L.EFFORT]
+def _dash_cs(power, px, py, vx, vy, c, s_, mp):
+    """ut_dash_state with the direction's cos c and sin s_ and move_params mp given."""
+    a = power * mp[M_DASH_RATE] * mp[M_EFFORT]
     vx += a * c
     vy += a * s_
     s = math.sqrt(vx * vx + vy * vy)
-    if s > pr[L.PLAYER_SPEED_MAX]:
-        vx *= pr[L.PLAYER_SPEED_MAX] / s
-        vy *= pr[L.PLAYER_SPEED_MAX] / s
+    if s > mp[M_SPEED_MAX]:
+        vx *= mp[M_SPEED_MAX] / s
+        vy *= mp[M_SPEED_MAX] / s
     px += vx
     py += vy
-    return px, py, vx * pr[L.PLAYER_DECAY], vy * pr[L.PLAYER_DECAY]
+    return px, py, vx * mp[M_DECAY], vy * mp[M_DECAY]
 
 
 @njit(cache=True, inline="always")
 def ut_angle_for_turn(ang, speed, pr):
     """getAngleForTurn: turn moment (degrees) that turns the body by ``ang`` (rad)."""
-    return clamp(ang / DEG * (1.0 + pr[L.INERTIA_MOMENT] * speed), pr[L.MIN_MOMENT],
-                 pr[L.MAX_MOMENT])
+    return _angle_for_turn(ang, speed, move_params(pr))
+
+
+@njit(cache=True, inline="always")
+def _angle_for_turn(ang, speed, mp):
+    """ut_angle_for_turn with move_params mp."""
+    return clamp(ang / DEG * (1.0 + mp[M_INERTIA] * speed), mp[M_MIN_MOMENT], mp[M_MAX_MOMENT])
 
 
 @njit(cache=True, inline="always")
 def ut_turn_state(moment, px, py, vx, vy, b, pr):
     """predictStateAfterTurn: (x, y, vx, vy, body) after turn(moment) (then rolling)."""
-    px, py, vx, vy, b, _, _ = _turn_cs(moment, px, py, vx, vy, b, pr)
+    px, py, vx, vy, b, _, _ = _turn_cs(moment, px, py, vx, vy, b, move_params(pr))
     return px, py, vx, vy, b
 
 
 @njit(cache=True, inline="always")
-def _turn_cs(moment, px, py, vx, vy, b, pr):
-    """ut_turn_state, also returning the new body angle's cos and sin."""
-    b = norm_angle(b + moment * DEG / (1.0 + pr[L.INERTIA_MOMENT] * math.sqrt(vx * vx + vy * vy)))
+def _turn_cs(moment, px, py, vx, vy, b, mp):
+    """ut_turn_state (move_params mp), also returning the new body angle's cos and sin."""
+    b = norm_angle(b + moment * DEG / (1.0 + mp[M_INERTIA] * math.sqrt(vx * vx + vy * vy)))
     c = math.cos(b)
     s_ = math.sin(b)
-    px, py, vx, vy = _dash_cs(0.0, px, py, vx, vy, c, s_, pr)
+    px, py, vx, vy = _dash_cs(0.0, px, py, vx, vy, c, s_, mp)
     return px, py, vx, vy, b, c, s_
 
 
@@ -359,17 +379,18 @@ def _turn_cs(moment, px, py, vx, vy, b, pr):
 def ut_apply(ct, arg, px, py, vx, vy, b, pr):
     """predictStateAfterCommand for a dash or turn (anything else: rolling)."""
     px, py, vx, vy, b, _, _ = _apply_cs(ct, arg, px, py, vx, vy, b, math.cos(b), math.sin(b),
-                                        pr)
+                                        move_params(pr))
     return px, py, vx, vy, b
 
 
 @njit(cache=True, inline="always")
-def _apply_cs(ct, arg, px, py, vx, vy, b, c, s_, pr):
-    """ut_apply with the body's cos c and sin s_; returns the new state and its cos, sin."""
+def _apply_cs(ct, arg, px, py, vx, vy, b, c, s_, mp):
+    """ut_apply with the body's cos c and sin s_ and move_params mp; returns the new state
+    and its cos, sin."""
     if ct == CMD_TURN:
-        return _turn_cs(arg, px, py, vx, vy, b, pr)
+        return _turn_cs(arg, px, py, vx, vy, b, mp)
     power = arg if ct == CMD_DASH else 0.0
-    px, py, vx, vy = _dash_cs(power, px, py, vx, vy, c, s_, pr)
+    px, py, vx, vy = _dash_cs(power, px, py, vx, vy, c, s_, mp)
     return px, py, vx, vy, b, c, s_
 
 
@@ -379,21 +400,21 @@ def ut_power_for_dash(rx, ry, b, vx, vy, cycles, pr):
 
     Negative when the point lies behind or the player would overshoot (UT dashes backwards).
     """
-    return _power_cs(rx, ry, math.cos(b), math.sin(b), vx, vy, cycles, pr)
+    return _power_cs(rx, ry, math.cos(b), math.sin(b), vx, vy, cycles, move_params(pr))
 
 
 @njit(cache=True, inline="always")
-def _power_cs(rx, ry, c, s, vx, vy, cycles, pr):
-    """ut_power_for_dash with the body's cos c and sin s given."""
+def _power_cs(rx, ry, c, s, vx, vy, cycles, mp):
+    """ut_power_for_dash with the body's cos c and sin s and move_params mp given."""
     d = rx * c + ry * s
     if cycles <= 0:
         cycles = 1
-    r = pr[L.PLAYER_DECAY]
+    r = mp[M_DECAY]
     acc = d * (1.0 - r) / (1.0 - r ** cycles)
-    if acc > pr[L.PLAYER_SPEED_MAX]:
-        acc = pr[L.PLAYER_SPEED_MAX]
+    if acc > mp[M_SPEED_MAX]:
+        acc = mp[M_SPEED_MAX]
     acc -= vx * c + vy * s
-    return clamp(acc / (pr[L.DASH_POWER_RATE] * pr[L.EFFORT]), pr[L.MIN_POWER], pr[L.MAX_POWER])
+    return clamp(acc / (mp[M_DASH_RATE] * mp[M_EFFORT]), mp[M_MIN_POWER], mp[M_MAX_POWER])
 
 
 @njit(cache=True, inline="always")
@@ -404,19 +425,19 @@ def ut_turn_towards(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     line through the rolled-out position, or lies behind farther than dist_back; at most 5.
     """
     return _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, math.cos(b),
-                            math.sin(b), pr)
+                            math.sin(b), move_params(pr))
 
 
 @njit(cache=True, inline="always")
-def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, pr):
-    """ut_turn_towards with the body's cos cb and sin sb_ given."""
+def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, mp):
+    """ut_turn_towards with the body's cos cb and sin sb_ and move_params mp given."""
     qx = px
     qy = py
     qvx = vx
     qvy = vy
     for _ in range(min(cycles, 4)):
-        qx, qy, qvx, qvy = _dash_cs(0.0, qx, qy, qvx, qvy, cb, sb_, pr)
-    kick = pr[L.KICKABLE_DIST]
+        qx, qy, qvx, qvy = _dash_cs(0.0, qx, qy, qvx, qvy, cb, sb_, mp)
+    kick = mp[M_KICK]
     d_now = math.sqrt((tx - px) ** 2 + (ty - py) ** 2)
     # (the UT code's first "> 30 -> 4.0" case is overwritten by the "> 20" case)
     ratio = 3.0 if d_now > 20.0 else (2.0 if d_now > 10.0 else 0.90)
@@ -436,18 +457,18 @@ def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, pr):
     first = 0.0
     while ((line > ratio * kick or (d_pred > dist_back and abs(ang_to) > 0.5 * math.pi))
            and turn < 5 and ang_to0 != 0.0):
-        moment = ut_angle_for_turn(norm_angle(ang_dir - sb), math.sqrt(svx * svx + svy * svy),
-                                   pr)
+        moment = _angle_for_turn(norm_angle(ang_dir - sb), math.sqrt(svx * svx + svy * svy),
+                                 mp)
         if turn == 0:
             first = moment
-        sx, sy, svx, svy, sb, c, s_ = _turn_cs(moment, sx, sy, svx, svy, sb, pr)
+        sx, sy, svx, svy, sb, c, s_ = _turn_cs(moment, sx, sy, svx, svy, sb, mp)
         line = abs(dx * s_ - dy * c)
         ang_to = norm_angle(ang_dir - sb)
         turn += 1
     if turn > 1 and cycles < 4 and d_pred < dist_back:
-        moment = ut_angle_for_turn(norm_angle(ang_dir + math.pi - b),
-                                   math.sqrt(vx * vx + vy * vy), pr)
-        sx, sy, svx, svy, sb, c, s_ = _turn_cs(moment, px, py, vx, vy, b, pr)
+        moment = _angle_for_turn(norm_angle(ang_dir + math.pi - b),
+                                 math.sqrt(vx * vx + vy * vy), mp)
+        sx, sy, svx, svy, sb, c, s_ = _turn_cs(moment, px, py, vx, vy, b, mp)
         if abs(dx * s_ - dy * c) < TURN_BACK_CHECK * kick:
             return True, moment  # turn around and intercept with the back
     return turn > 0, first
@@ -456,16 +477,17 @@ def _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb_, pr):
 @njit(cache=True, inline="always")
 def ut_move_command(tx, ty, cycles, dist_back, px, py, vx, vy, b, pr):
     """predictCommandToMoveToPos: (CMD_TURN, moment) or (CMD_DASH, power) toward (tx, ty)."""
-    return _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, math.cos(b), math.sin(b), pr)
+    return _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, math.cos(b), math.sin(b),
+                    move_params(pr))
 
 
 @njit(cache=True, inline="always")
-def _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr):
-    """ut_move_command with the body's cos cb and sin sb given."""
-    turn, moment = _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, pr)
+def _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, mp):
+    """ut_move_command with the body's cos cb and sin sb and move_params mp given."""
+    turn, moment = _turn_towards_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, mp)
     if turn:
         return CMD_TURN, moment
-    return CMD_DASH, _power_cs(tx - px, ty - py, cb, sb, vx, vy, cycles, pr)
+    return CMD_DASH, _power_cs(tx - px, ty - py, cb, sb, vx, vy, cycles, mp)
 
 
 @njit(cache=True, inline="always")
@@ -515,16 +537,17 @@ def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
     cb = math.cos(b)
     sb = math.sin(b)
     c = 0
-    ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
+    mp = move_params(pr)
+    ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, mp)
     while (ct == CMD_TURN or (abs(norm_angle(b - ang_des)) > CYCLES_TURN_ANGLE
                               and ct == CMD_DASH and arg < 0.0)) and c < 50:
         c += 1
-        px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, pr)
+        px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, mp)
         if math.sqrt((tx - px) ** 2 + (ty - py) ** 2) < kick:
             return c
         if c >= cap:
             return c
-        ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
+        ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, mp)
     if not own:
         dv = vx * cb + vy * sb
         return c + ut_cycles_for_distance(math.sqrt((px - tx) ** 2 + (py - ty) ** 2), dv, pr)
@@ -532,8 +555,8 @@ def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
     while math.sqrt((tx - px) ** 2 + (ty - py) ** 2) > kick and guard < 100:
         if c >= cap:
             return c
-        ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
-        px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, pr)
+        ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, mp)
+        px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, mp)
         c += 1
         guard += 1
     return c
@@ -542,9 +565,15 @@ def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
 @njit(cache=True, inline="always")
 def ut_ball_after(t, pos, vel, ball, pr):
     """predictPosAfterNrCycles(OBJECT_BALL, t): noise-free rolling ball position."""
-    d = pr[L.BALL_DECAY]
+    return _ball_at(t, pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], pr[L.BALL_DECAY])
+
+
+@njit(cache=True, inline="always")
+def _ball_at(t, x, y, vx, vy, d):
+    """ut_ball_after from the ball's position, velocity and decay d (scalars: prediction loops
+    call it without holding the arrays)."""
     f = (1.0 - d ** t) / (1.0 - d)
-    return pos[ball, 0] + vel[ball, 0] * f, pos[ball, 1] + vel[ball, 1] * f
+    return x + vx * f, y + vy * f
 
 
 @njit(cache=True, inline="always")
@@ -570,8 +599,10 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
     best_k = -1
     best_t = -1
     best_cut = False
+    b0x, b0y, b0vx, b0vy, bd = pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], \
+        pr[L.BALL_DECAY]
     for t in range(int(pr[L.WHEN_TO_INTERCEPT]) + 1):
-        x, y = ut_ball_after(t, pos, vel, ball, pr)
+        x, y = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         mint = 100
         kt = -1
         cut = False
@@ -617,8 +648,10 @@ def ut_fastest_keeper_with_takers(n, m, own, pos, vel, body, ball, pr):
     """
     k, tk = ut_fastest_to_ball(0, n, own, pos, vel, body, ball, pr)
     smax = pr[L.PLAYER_SPEED_MAX]
+    b0x, b0y, b0vx, b0vy, bd = pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], \
+        pr[L.BALL_DECAY]
     for t in range(min(tk, int(pr[L.WHEN_TO_INTERCEPT]))):
-        x, y = ut_ball_after(t, pos, vel, ball, pr)
+        x, y = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         taken = False
         for j in range(n, n + m):
             if math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2) / smax < t + 1:
@@ -655,11 +688,12 @@ def ut_cycles_to_ball(k, pos, vel, body, ball, pr):
     xp = -1000.0  # UvA UnknownDoubleValue
     yp = -1000.0
     limit = int(pr[L.WHEN_TO_INTERCEPT])
+    bvx, bvy, bd = vel[ball, 0], vel[ball, 1], pr[L.BALL_DECAY]
     while c <= to_obj and c < limit and math.sqrt((x - xp) ** 2 + (y - yp) ** 2) > EPS:
         c += 1
         xp = x
         yp = y
-        x, y = ut_ball_after(c, pos, vel, ball, pr)
+        x, y = _ball_at(c, bx, by, bvx, bvy, bd)
         if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / pr[L.PLAYER_SPEED_MAX] < c + 1:
             to_obj = ut_cycles_to_point(k, x, y, False, pos, vel, body, pr)
     return to_obj
@@ -898,16 +932,16 @@ def ut_travel_rate(pr):
 
 
 @njit(cache=True, inline="always")
-def ut_max_travel(r, speed, dr, w, pr):
+def ut_max_travel(r, speed, dr, w, mp):
     """Upper bound on the distance a player at ``speed`` covers in its next r predicted moves
-    (ut_dash_state / ut_turn_state); dr = decay^r (rounding allowed), w = ut_travel_rate(pr).
-    A move adds at most a = max |power| x dash_power_rate x effort to the speed, caps it at
-    player_speed_max, moves, decays: the k-th move's length u_k <= min(speed max,
-    decay u_(k-1) + a), so with w = a / (1 - decay) the sum is at most
+    (ut_dash_state / ut_turn_state); dr = decay^r (rounding allowed), w = ut_travel_rate(pr),
+    mp = move_params(pr). A move adds at most a = max |power| x dash_power_rate x effort to the
+    speed, caps it at player_speed_max, moves, decays: the k-th move's length u_k <= min(speed
+    max, decay u_(k-1) + a), so with w = a / (1 - decay) the sum is at most
     r w + (speed - decay w)(1 - decay^r) / (1 - decay). Lets a prediction stop at once when its
     target is out of reach (the same answer, sooner)."""
-    bound = r * pr[L.PLAYER_SPEED_MAX]
-    d = pr[L.PLAYER_DECAY]
+    bound = r * mp[M_SPEED_MAX]
+    d = mp[M_DECAY]
     if 0.0 < d < 1.0:
         bound = min(bound, r * w + (speed - d * w) * (1.0 - dr) / (1.0 - d))
     return bound
@@ -944,18 +978,21 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
     # i's position rolled out 0..4 cycles without commands (the same for every t >= 4)
     cb0 = math.cos(body[i])
     sb0 = math.sin(body[i])
-    rx1, ry1, rvx, rvy = _dash_cs(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], cb0, sb0, pr)
-    rx2, ry2, rvx, rvy = _dash_cs(0.0, rx1, ry1, rvx, rvy, cb0, sb0, pr)
-    rx3, ry3, rvx, rvy = _dash_cs(0.0, rx2, ry2, rvx, rvy, cb0, sb0, pr)
-    rx4, ry4, rvx, rvy = _dash_cs(0.0, rx3, ry3, rvx, rvy, cb0, sb0, pr)
+    mp = move_params(pr)
+    rx1, ry1, rvx, rvy = _dash_cs(0.0, pos[i, 0], pos[i, 1], vel[i, 0], vel[i, 1], cb0, sb0, mp)
+    rx2, ry2, rvx, rvy = _dash_cs(0.0, rx1, ry1, rvx, rvy, cb0, sb0, mp)
+    rx3, ry3, rvx, rvy = _dash_cs(0.0, rx2, ry2, rvx, rvy, cb0, sb0, mp)
+    rx4, ry4, rvx, rvy = _dash_cs(0.0, rx3, ry3, rvx, rvy, cb0, sb0, mp)
     d = pr[L.PLAYER_DECAY]
     w = ut_travel_rate(pr)
     first = 100
     t = 0
     bx = 0.0
     by = 0.0
+    b0x, b0y, b0vx, b0vy, bd = pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], \
+        pr[L.BALL_DECAY]
     while t <= limit and t <= first + INTERCEPT_EXTRA and ut_in_field(bx, by):
-        bx, by = ut_ball_after(t, pos, vel, ball, pr)
+        bx, by = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         qx, qy = _rolled_out(t, pos[i, 0], pos[i, 1], rx1, ry1, rx2, ry2, rx3, ry3, rx4, ry4)
         if (math.sqrt((qx - bx) ** 2 + (qy - by) ** 2) / smax > t + kick
                 or not ut_in_field(bx, by)):
@@ -972,12 +1009,12 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
         for s in range(t):
             r = t - s
             if math.sqrt((px - bx) ** 2 + (py - by) ** 2) > kick + TRAVEL_SLACK + ut_max_travel(
-                    r, math.sqrt(vx * vx + vy * vy), dr, w, pr):
+                    r, math.sqrt(vx * vx + vy * vy), dr, w, mp):
                 break  # cannot come within kickable in the moves left
             if d > 0.0:
                 dr /= d
-            ct, arg = _move_cs(bx, by, r, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, pr)
-            px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, pr)
+            ct, arg = _move_cs(bx, by, r, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, mp)
+            px, py, vx, vy, b, cb, sb = _apply_cs(ct, arg, px, py, vx, vy, b, cb, sb, mp)
         if math.sqrt((px - bx) ** 2 + (py - by) ** 2) < kick:
             first = t
             break  # without the old-point hysteresis the first reachable point is chosen
