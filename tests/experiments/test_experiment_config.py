@@ -65,7 +65,7 @@ def test_the_episodes_per_genome_sensitivity_run_differs_only_in_that():
     paper = {x.name: x for x in load(str(SCENARIO_DIR / "paper_scale"
                                          / "ort_value_policy_paper.yaml")).arms}["neat"]
     assert paper.target.params.get("episodes_per_genome", 5) == 5
-    assert sc.champion_episodes == 1000 and not sc.claims
+    assert sc.champion_episodes == 200 and not sc.claims
 
 
 def mutate(path: list, value):

@@ -3,7 +3,9 @@
 # episodes each genome's fitness is averaged over? Hold times have a standard deviation near
 # 7.5 s, so 5 episodes give a fitness standard error near 3 s and selection may follow luck.
 # Two NEAT-from-scratch arms, equal simulated training hours, 5 against 25 episodes per genome,
-# curves from each generation's champion over 1,000 episodes (the paper's protocol).
+# curves from each generation's champion played greedily (the paper's protocol) over 200
+# episodes instead of 1,000: a point's standard error is then about 0.5 s, and the run costs
+# half (at 1,000 the 5-episode arm's champion episodes are 2.6 times its training hours).
 # Our copy of the paper does not give its episodes per genome. Run it by path:
 #   ros2 run keepaway experiment \
 #     transfer_tools/experiments/scenarios/paper_scale/neat_episodes_per_genome.yaml --out DIR
@@ -11,13 +13,13 @@ name: neat_episodes_per_genome
 description: >-
   NEAT from scratch (population 100, one population shared by the keepers) for 300 simulated
   hours, each genome's fitness the mean hold time over 5 episodes (this project's default)
-  against 25 episodes; each generation's champion is evaluated over 1,000 episodes.
+  against 25 episodes; each generation's champion is evaluated over 200 episodes.
 trials: 10
 seed: 0
 block_hours: 10.0
 threshold_s: 14.0
 alpha: 0.05
-champion_episodes: 1000
+champion_episodes: 200
 arms:
   - name: neat_ep25
     target: {representation: neat, task: 3v2, hours: 300.0, shared: true,
