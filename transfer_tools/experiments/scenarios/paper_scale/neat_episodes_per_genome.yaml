@@ -5,7 +5,7 @@
 # Two NEAT-from-scratch arms, equal simulated training hours, 5 against 25 episodes per genome,
 # curves from each generation's champion played greedily (the paper's protocol) over 200
 # episodes instead of 1,000: a point's standard error is then about 0.5 s, and the run costs
-# half (at 1,000 the 5-episode arm's champion episodes are 2.6 times its training hours).
+# half (at 1,000 the 5-episode arm's champion episodes are about 2.8 times its training hours).
 # Our copy of the paper does not give its episodes per genome. Run it by path:
 #   ros2 run keepaway experiment \
 #     transfer_tools/experiments/scenarios/paper_scale/neat_episodes_per_genome.yaml --out DIR
