@@ -565,7 +565,14 @@ def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
 @njit(cache=True, inline="always")
 def ut_ball_after(t, pos, vel, ball, pr):
     """predictPosAfterNrCycles(OBJECT_BALL, t): noise-free rolling ball position."""
-    return _ball_at(t, pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], pr[L.BALL_DECAY])
+    x, y, vx, vy, d = ball_roll_state(pos, vel, ball, pr)
+    return _ball_at(t, x, y, vx, vy, d)
+
+
+@njit(cache=True, inline="always")
+def ball_roll_state(pos, vel, ball, pr):
+    """(x, y, vx, vy, decay) of the ball, the arguments of _ball_at after t."""
+    return pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], pr[L.BALL_DECAY]
 
 
 @njit(cache=True, inline="always")
@@ -599,8 +606,7 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
     best_k = -1
     best_t = -1
     best_cut = False
-    b0x, b0y, b0vx, b0vy, bd = pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], \
-        pr[L.BALL_DECAY]
+    b0x, b0y, b0vx, b0vy, bd = ball_roll_state(pos, vel, ball, pr)
     for t in range(int(pr[L.WHEN_TO_INTERCEPT]) + 1):
         x, y = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         mint = 100
@@ -648,8 +654,7 @@ def ut_fastest_keeper_with_takers(n, m, own, pos, vel, body, ball, pr):
     """
     k, tk = ut_fastest_to_ball(0, n, own, pos, vel, body, ball, pr)
     smax = pr[L.PLAYER_SPEED_MAX]
-    b0x, b0y, b0vx, b0vy, bd = pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], \
-        pr[L.BALL_DECAY]
+    b0x, b0y, b0vx, b0vy, bd = ball_roll_state(pos, vel, ball, pr)
     for t in range(min(tk, int(pr[L.WHEN_TO_INTERCEPT]))):
         x, y = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         taken = False
@@ -989,8 +994,7 @@ def ut_intercept(i, side, n, pos, vel, body, ctype, carg1, carg2, n_players, pr)
     t = 0
     bx = 0.0
     by = 0.0
-    b0x, b0y, b0vx, b0vy, bd = pos[ball, 0], pos[ball, 1], vel[ball, 0], vel[ball, 1], \
-        pr[L.BALL_DECAY]
+    b0x, b0y, b0vx, b0vy, bd = ball_roll_state(pos, vel, ball, pr)
     while t <= limit and t <= first + INTERCEPT_EXTRA and ut_in_field(bx, by):
         bx, by = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         qx, qy = _rolled_out(t, pos[i, 0], pos[i, 1], rx1, ry1, rx2, ry2, rx3, ry3, rx4, ry4)
