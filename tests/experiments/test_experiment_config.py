@@ -59,12 +59,12 @@ def test_the_episodes_per_genome_sensitivity_run_differs_only_in_that():
     """Its two arms are the paper-scale NEAT baseline with 5 and 25 episodes per genome."""
     sc = load(str(SCENARIO_DIR / "paper_scale" / "neat_episodes_per_genome.yaml"))
     a, b = (to_dict(sc)["arms"][i]["target"] for i in (0, 1))
+    paper = load(str(SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper.yaml"))
+    baseline = {x["name"]: x for x in to_dict(paper)["arms"]}["neat"]["target"]
+    assert baseline == dict(b, hours=1000.0)  # the 5-episode arm is the paper-scale baseline
     assert (a["params"].pop("episodes_per_genome"), b["params"].pop("episodes_per_genome")) \
         == (25, 5)
     assert a == b and a["hours"] == 300.0 and a["population_parallel"]
-    paper = {x.name: x for x in load(str(SCENARIO_DIR / "paper_scale"
-                                         / "ort_value_policy_paper.yaml")).arms}["neat"]
-    assert paper.target.params.get("episodes_per_genome", 5) == 5
     assert sc.champion_episodes == 200 and not sc.claims
 
 
