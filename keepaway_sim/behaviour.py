@@ -38,9 +38,10 @@ TAKER_TURN_AT_HELD_BALL = 30.0 * DEG
 
 
 @njit(cache=True)
-def _keeper_pass(i, a, n, m, pos, vel, body, ist, mates, pr, ctype, carg1, carg2):
+def _keeper_pass(i, a, n, m, pos, vel, body, ist, pr, ctype, carg1, carg2):
     """PassBall(a) by keeper i to its a-th closest teammate (UT kickTo or the simplified kick)."""
     ball = n + m
+    mates = np.empty(n, dtype=np.int64)
     sort_by_distance(pos, i, 0, n, i, mates)
     target = mates[a - 1]
     ist[L.PASSER] = i
@@ -73,7 +74,6 @@ def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, 
     the cost."""
     ball = n + m
     dec = L.LAST_DEC + n
-    mates = np.empty(n, dtype=np.int64)
     any_decider = False
     for i in range(n):
         if ist[dec + i] == 1:
@@ -86,14 +86,14 @@ def _keeper_commands_view(pos, vel, body, ist, actions, n, m, pr, ctype, carg1, 
             if a <= 0 or a >= n:
                 _keeper_hold(i, n, m, pos, vel, body, pr, ctype, carg1, carg2)
             else:
-                _keeper_pass(i, a, n, m, pos, vel, body, ist, mates, pr, ctype, carg1, carg2)
+                _keeper_pass(i, a, n, m, pos, vel, body, ist, pr, ctype, carg1, carg2)
             ist[L.LAST_DEC + i] = ist[L.CYCLE]
     p = ist[L.PASSER]
     if p >= 0 and (only < 0 or p == only) and ctype[p] == CMD_NONE and kickable(pos, p, ball,
                                                                                 pr):
         if pr[L.UT_FOLLOW_THROUGH] > 0.0:
-            _keeper_pass(p, ist[L.PASS_TARGET], n, m, pos, vel, body, ist, mates, pr, ctype,
-                         carg1, carg2)
+            _keeper_pass(p, ist[L.PASS_TARGET], n, m, pos, vel, body, ist, pr, ctype, carg1,
+                         carg2)
         else:
             pass_ball(p, ist[L.PASS_TARGET], pos, vel, body, ctype, carg1, carg2, ball, pr)
         any_decider = True
@@ -279,11 +279,13 @@ def _ut_taker(j, pos, vel, body, n, m, pr, ctype, carg1, carg2):
     fastest keeper); a taker faces a ball another taker controls as the closest player to it;
     otherwise it intercepts."""
     ball = n + m
-    order = np.empty(m, dtype=np.int64)
-    sort_by_distance(pos, ball, n, m, -1, order)
+    # j's place in sort_by_distance(pos, ball, n, m, -1, order) (stable: ties by index)
+    dj = (pos[j, 0] - pos[ball, 0]) ** 2 + (pos[j, 1] - pos[ball, 1]) ** 2
     rank = 0
-    while order[rank] != j:
-        rank += 1
+    for q in range(n, n + m):
+        dq = (pos[q, 0] - pos[ball, 0]) ** 2 + (pos[q, 1] - pos[ball, 1]) ** 2
+        if dq < dj or (dq == dj and q < j):
+            rank += 1
     n_int = int(pr[L.N_INTERCEPTORS])
     if rank == 0 and kickable(pos, j, ball, pr):
         _taker_hold(j, n, pos, vel, body, pr, ctype, carg1, carg2, ball)

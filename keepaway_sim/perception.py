@@ -52,8 +52,8 @@ from numba import njit
 
 from keepaway_sim import layout as L
 from keepaway_sim.physics import CMD_DASH, CMD_KICK, CMD_TURN, DEG, clamp, kick_accel, norm_angle
-from keepaway_sim.referee import kickable
-from keepaway_sim.skills import EPS, intercept, ut_dash_state
+from keepaway_sim.skills import (EPS, M_KICK, _dash_cs, intercept_params, intercept_s,
+                                 move_params)
 
 QUANTIZE_STEP = 0.1          # server quantize_step (players and ball)
 DIST_ROUND = 0.1             # outer quantisation of distances
@@ -109,9 +109,12 @@ def mark_deciders(ist, wpos, n, m, pr):
     own world model (the UT keeper decides when WM->isBallKickable())."""
     ball = n + m
     dec = L.LAST_DEC + n
+    kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
     for i in range(n):
+        dx = wpos[i, ball, 0] - wpos[i, i, 0]
+        dy = wpos[i, ball, 1] - wpos[i, i, 1]
         ist[dec + i] = 1 if (ist[L.DONE] == 0 and i != ist[L.PASSER]
-                             and kickable(wpos[i], i, ball, pr)) else 0
+                             and dx * dx + dy * dy <= kd2) else 0
 
 
 # ---- the server's quantisation ----
@@ -194,10 +197,17 @@ def fastest_opponent(a, n, m, wpos, wvel, wbody, pr):
     """Opponent of player a that reaches the ball soonest in a's world model."""
     first = n if a < n else 0
     count = m if a < n else n
+    ball = n + m
+    speed, reach, decay = intercept_params(pr)
+    bx = wpos[a, ball, 0]
+    by = wpos[a, ball, 1]
+    bvx = wvel[a, ball, 0]
+    bvy = wvel[a, ball, 1]
     best = 1e18
     k = -1
     for j in range(first, first + count):
-        t, x, y = intercept(j, wpos[a], wvel[a], wbody[a], n + m, pr)
+        t, x, y = intercept_s(wpos[a, j, 0], wpos[a, j, 1], wbody[a, j], bx, by, bvx, bvy, speed,
+                              reach, decay)
         if t < best:
             best = t
             k = j
@@ -211,40 +221,31 @@ def _sgn(x):
 
 
 @njit(cache=True)
-def sensed_collision(a, n, m, pr, wp, wv, wconf_a, ctype, carg1, b_cmd, svx, svy):
-    """UT updateAgentAndBallAfterSense's collision test for agent a, whose command moved it
-    from its believed (wp[a], wv[a]) with body b_cmd: (collided, ball involved, predicted x, y).
-    A dash or turn is predicted (predictStateAfterCommand); after a kick or no command the
-    velocity stays last cycle's. Collided: sensed speed (svx, svy) ~0 while a move was predicted
-    and the ball within 0.8 m, or ~0 with the ball overlapping, or reversed on both axes (or
-    within 0.08) and below a quarter of the prediction with the ball within kickable + 0.5 m;
-    the ball is involved if it is closer than every other player believed (conf >= 0.88)."""
-    ball = n + m
-    px = wp[a, 0]
-    py = wp[a, 1]
-    vx = wv[a, 0]
-    vy = wv[a, 1]
-    if ctype[a] == CMD_DASH:
-        px, py, vx, vy = ut_dash_state(carg1[a], px, py, vx, vy, b_cmd, pr)
-    elif ctype[a] == CMD_TURN:
-        px, py, vx, vy = ut_dash_state(0.0, px, py, vx, vy, b_cmd, pr)
-    dball = math.sqrt((px - wp[ball, 0]) ** 2 + (py - wp[ball, 1]) ** 2)
+def sensed_collision(ct, arg1, px, py, vx, vy, b_cmd, bx, by, svx, svy, touch, mp):
+    """UT updateAgentAndBallAfterSense's collision test for an agent whose command (type ct,
+    first argument arg1) moved it from its believed position (px, py) and velocity (vx, vy)
+    with body b_cmd, the ball believed at (bx, by): (collided, distance of the predicted
+    position to the ball, predicted x, y). A dash or turn is predicted
+    (predictStateAfterCommand); after a kick or no command the velocity stays last cycle's.
+    Collided: sensed speed (svx, svy) ~0 while a move was predicted and the ball within 0.8 m,
+    or ~0 with the ball overlapping (touch = player_size + ball_size), or reversed on both axes
+    (or within 0.08) and below a quarter of the prediction with the ball within kickable +
+    0.5 m (mp = skills.move_params). sense_update then involves the ball if it is closer than
+    every other player believed (conf >= 0.88). Scalars only (no array references)."""
+    if ct == CMD_DASH:
+        px, py, vx, vy = _dash_cs(arg1, px, py, vx, vy, math.cos(b_cmd), math.sin(b_cmd), mp)
+    elif ct == CMD_TURN:
+        px, py, vx, vy = _dash_cs(0.0, px, py, vx, vy, math.cos(b_cmd), math.sin(b_cmd), mp)
+    dball = math.sqrt((px - bx) ** 2 + (py - by) ** 2)
     sn = math.sqrt(svx * svx + svy * svy)
     sp = math.sqrt(vx * vx + vy * vy)
     hit = ((sn < EPS and sp > COLL_MOVING and dball < COLL_STILL_DIST)
-           or (dball < pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE] and sn < EPS)
-           or (dball < pr[L.KICKABLE_DIST] + COLL_NEAR_EXTRA and sn > EPS
+           or (dball < touch and sn < EPS)
+           or (dball < mp[M_KICK] + COLL_NEAR_EXTRA and sn > EPS
                and (_sgn(vx) != _sgn(svx) or abs(vx) < COLL_SMALL_VEL)
                and (_sgn(vy) != _sgn(svy) or abs(vy) < COLL_SMALL_VEL)
                and sn < COLL_SLOWED * sp))
-    if not hit:
-        return False, False, px, py
-    dplayer = 1000.0  # getClosestInSetTo(OBJECT_SET_PLAYERS, agent): UvA's start value
-    for j in range(n + m):
-        if j != a and wconf_a[j] >= PLAYER_CONF_THR:
-            dplayer = min(dplayer, math.sqrt((wp[j, 0] - wp[a, 0]) ** 2
-                                             + (wp[j, 1] - wp[a, 1]) ** 2))
-    return True, dball < dplayer, px, py
+    return hit, dball, px, py
 
 
 @njit(cache=True)
@@ -254,43 +255,48 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ct
     the other players predicted one cycle (module docstring)."""
     p = n + m
     ball = p
-    wp = wpos[a]
-    wv = wvel[a]
     b_cmd = wbody[a, a]  # the body its command was sent with
     # own body angle: the turn it sent, at the speed it believed it had
     if ctype[a] == CMD_TURN:
-        speed = math.sqrt(wv[a, 0] ** 2 + wv[a, 1] ** 2)
+        speed = math.sqrt(wvel[a, a, 0] ** 2 + wvel[a, a, 1] ** 2)
         moment = clamp(carg1[a], pr[L.MIN_MOMENT], pr[L.MAX_MOMENT]) * DEG
         wbody[a, a] = norm_angle(wbody[a, a] + moment / (1.0 + pr[L.INERTIA_MOMENT] * speed))
     # ball: its own kick if it kicked a ball it believed kickable, else it rolls
-    kicked = ctype[a] == CMD_KICK and kickable(wp, a, ball, pr)
+    kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
+    kx = wpos[a, ball, 0] - wpos[a, a, 0]
+    ky = wpos[a, ball, 1] - wpos[a, a, 1]
+    kicked = ctype[a] == CMD_KICK and kx * kx + ky * ky <= kd2
     if kicked:
         power = carg1[a]
         kdir = carg2[a]
         if pr[L.UT_INT_COMMANDS] > 0.0:  # predictBallInfoAfterCommand's (int) casts
             power = float(int(power))
             kdir = float(int(kdir))
-        ax, ay = kick_accel(wp[a, 0], wp[a, 1], wbody[a, a], wp[ball, 0], wp[ball, 1],
-                            power, kdir, pr)
-        bvx = wv[ball, 0] + ax
-        bvy = wv[ball, 1] + ay
+        ax, ay = kick_accel(wpos[a, a, 0], wpos[a, a, 1], wbody[a, a], wpos[a, ball, 0],
+                            wpos[a, ball, 1], power, kdir, pr)
+        bvx = wvel[a, ball, 0] + ax
+        bvy = wvel[a, ball, 1] + ay
         s = math.sqrt(bvx * bvx + bvy * bvy)
         if s > pr[L.BALL_SPEED_MAX]:
             bvx *= pr[L.BALL_SPEED_MAX] / s
             bvy *= pr[L.BALL_SPEED_MAX] / s
-        wv[ball, 0] = bvx
-        wv[ball, 1] = bvy
-    wp[ball, 0] += wv[ball, 0]
-    wp[ball, 1] += wv[ball, 1]
-    wv[ball, 0] *= pr[L.BALL_DECAY]
-    wv[ball, 1] *= pr[L.BALL_DECAY]
+        wvel[a, ball, 0] = bvx
+        wvel[a, ball, 1] = bvy
+    wpos[a, ball, 0] += wvel[a, ball, 0]
+    wpos[a, ball, 1] += wvel[a, ball, 1]
+    wvel[a, ball, 0] *= pr[L.BALL_DECAY]
+    wvel[a, ball, 1] *= pr[L.BALL_DECAY]
     if not kicked:
         first = n if a < n else 0
         count = m if a < n else n
+        bx = wpos[a, ball, 0]
+        by = wpos[a, ball, 1]
         for j in range(first, first + count):
-            if kickable(wp, j, ball, pr):  # an opponent has it: the ball stops
-                wv[ball, 0] = 0.0
-                wv[ball, 1] = 0.0
+            dx = bx - wpos[a, j, 0]
+            dy = by - wpos[a, j, 1]
+            if dx * dx + dy * dy <= kd2:  # an opponent has it: the ball stops
+                wvel[a, ball, 0] = 0.0
+                wvel[a, ball, 1] = 0.0
                 break
     # own position: moved by the sensed speed / decay; velocity = the sensed one; after a
     # collision (KeepawayParams.wm_collision) the command's prediction, and the ball bounced
@@ -300,22 +306,31 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ct
     px = 0.0
     py = 0.0
     if pr[L.WM_COLLISION] > 0.0:
-        hit, with_ball, px, py = sensed_collision(a, n, m, pr, wp, wv, wconf[a], ctype, carg1,
-                                                  b_cmd, svx, svy)
+        hit, dball, px, py = sensed_collision(
+            ctype[a], carg1[a], wpos[a, a, 0], wpos[a, a, 1], wvel[a, a, 0], wvel[a, a, 1], b_cmd,
+            wpos[a, ball, 0], wpos[a, ball, 1], svx, svy, pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE],
+            move_params(pr))
+        if hit:
+            dplayer = 1000.0  # getClosestInSetTo(OBJECT_SET_PLAYERS, agent): UvA's start value
+            for j in range(n + m):
+                if j != a and wconf[a, j] >= PLAYER_CONF_THR:
+                    dplayer = min(dplayer, math.sqrt((wpos[a, j, 0] - wpos[a, a, 0]) ** 2
+                                                     + (wpos[a, j, 1] - wpos[a, a, 1]) ** 2))
+            with_ball = dball < dplayer
     if hit:
         if with_ball:  # updateBallForCollision
-            ang = math.atan2(wp[ball, 1] - py, wp[ball, 0] - px)
-            wp[ball, 0] = px + COLL_BALL_GAP * math.cos(ang)
-            wp[ball, 1] = py + COLL_BALL_GAP * math.sin(ang)
-            wv[ball, 0] *= COLL_BALL_VEL
-            wv[ball, 1] *= COLL_BALL_VEL
-        wp[a, 0] = px
-        wp[a, 1] = py
+            ang = math.atan2(wpos[a, ball, 1] - py, wpos[a, ball, 0] - px)
+            wpos[a, ball, 0] = px + COLL_BALL_GAP * math.cos(ang)
+            wpos[a, ball, 1] = py + COLL_BALL_GAP * math.sin(ang)
+            wvel[a, ball, 0] *= COLL_BALL_VEL
+            wvel[a, ball, 1] *= COLL_BALL_VEL
+        wpos[a, a, 0] = px
+        wpos[a, a, 1] = py
     else:
-        wp[a, 0] += svx / pr[L.PLAYER_DECAY]
-        wp[a, 1] += svy / pr[L.PLAYER_DECAY]
-    wv[a, 0] = svx
-    wv[a, 1] = svy
+        wpos[a, a, 0] += svx / pr[L.PLAYER_DECAY]
+        wpos[a, a, 1] += svy / pr[L.PLAYER_DECAY]
+    wvel[a, a, 0] = svx
+    wvel[a, a, 1] = svy
     if not exact and pr[L.WM_LOCALISATION] > 0.0:
         # updateParticlesAgent(vel, true): the sensed velocity itself (UT adds vel after
         # predictStateAfterDash decayed it; the next see replaces it by velocity / decay)
@@ -324,7 +339,7 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ct
     own_first = 0 if a < n else n
     own_count = n if a < n else m
     fast = -2
-    bvx = wv[ball, 0]
+    bvx = wvel[a, ball, 0]
     for j in range(p):
         if j == a or wconf[a, j] < PLAYER_CONF_THR:
             continue
@@ -332,22 +347,23 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ct
         if predict_players:
             if teammate:
                 if j != own_first:  # Trilearn never predicts teammate number 1
-                    wp[j, 0] += wv[j, 0]
-                    wp[j, 1] += wv[j, 1]
+                    wpos[a, j, 0] += wvel[a, j, 0]
+                    wpos[a, j, 1] += wvel[a, j, 1]
             else:
                 if fast == -2:
                     fast = fastest_opponent(a, n, m, wpos, wvel, wbody, pr)
                 if j == fast:
-                    ang = math.atan2(wp[ball, 1] - wp[j, 1], wp[ball, 0] - wp[j, 0])
-                    wp[j, 0] += OPP_STEP_FASTEST * math.cos(ang)
-                    wp[j, 1] += OPP_STEP_FASTEST * math.sin(ang)
+                    ang = math.atan2(wpos[a, ball, 1] - wpos[a, j, 1],
+                                     wpos[a, ball, 0] - wpos[a, j, 0])
+                    wpos[a, j, 0] += OPP_STEP_FASTEST * math.cos(ang)
+                    wpos[a, j, 1] += OPP_STEP_FASTEST * math.sin(ang)
                 elif bvx > 0.0:
-                    wp[j, 0] += 0.5 if bvx > 1.0 else 0.25
+                    wpos[a, j, 0] += 0.5 if bvx > 1.0 else 0.25
                 else:
-                    wp[j, 0] -= 0.5 if bvx < -1.0 else 0.25
+                    wpos[a, j, 0] -= 0.5 if bvx < -1.0 else 0.25
         if not teammate or j != own_first:
-            wv[j, 0] *= pr[L.PLAYER_DECAY]
-            wv[j, 1] *= pr[L.PLAYER_DECAY]
+            wvel[a, j, 0] *= pr[L.PLAYER_DECAY]
+            wvel[a, j, 1] *= pr[L.PLAYER_DECAY]
 
 
 # ---- see ----
@@ -382,8 +398,12 @@ def _quant_dist_fast(d):
 def _look(pos, a, j, ba, neck, neck_deg, exact):
     """What a's see says about object j: relative offset, true and sent distance, sent
     direction (cos/sin relative to the neck and global with the believed neck)."""
-    rx = pos[j, 0] - pos[a, 0]
-    ry = pos[j, 1] - pos[a, 1]
+    return _look_s(pos[j, 0] - pos[a, 0], pos[j, 1] - pos[a, 1], ba, neck, neck_deg, exact)
+
+
+@njit(cache=True, inline="always")
+def _look_s(rx, ry, ba, neck, neck_deg, exact):
+    """_look of an object at the relative offset (rx, ry) (scalars only)."""
     d = math.sqrt(rx * rx + ry * ry)
     rel = _wrap(math.atan2(ry, rx) - ba)
     if exact:
@@ -716,16 +736,16 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
     wconf[a, a] = 1.0
     own_first = 0 if a < n else n
     own_count = n if a < n else m
-    n_unknown = 0
-    ux = np.empty(p)
-    uy = np.empty(p)
-    uteam = np.empty(p, dtype=np.int64)
+    unknown = 0  # bit j: player j seen without a number (mapped below)
+    ax = pos[a, 0]
+    ay = pos[a, 1]
     k = 0
     for j in range(p):
         if j == a:
             continue
         k += 1
-        rx, ry, d, qd, cq, sq, cg, sg = _look(pos, a, j, ba, neck, neck_deg, exact)
+        rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
+                                                neck_deg, exact)
         if loc:
             cg = cq * cn - sq * sn
             sg = sq * cn + cq * sn
@@ -735,10 +755,7 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
             if _far(qd, TEAM_FAR_LENGTH, TEAM_TOO_FAR_LENGTH) > noise[u0 + 2 * k - 1]:
                 continue  # not even the team: unusable
             if _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) > noise[u0 + 2 * k]:
-                ux[n_unknown] = gx  # no number: mapped below
-                uy[n_unknown] = gy
-                uteam[n_unknown] = 1 if own_first <= j < own_first + own_count else 0
-                n_unknown += 1
+                unknown |= 1 << j  # no number: mapped below
                 continue
         wp[j, 0] = gx
         wp[j, 1] = gy
@@ -763,24 +780,36 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
             wbody[a, j] = _wrap(neck + int(np.rint(rb / DEG)) * DEG)
         else:
             wbody[a, j] = _wrap((neck_deg + int(np.rint(rb / DEG))) * DEG)
-    for u in range(n_unknown):  # mapUnknownPlayers: nearest unseen member of that team
-        first = own_first if uteam[u] == 1 else (n if own_first == 0 else 0)
-        count = own_count if uteam[u] == 1 else (m if own_first == 0 else n)
+    for j in range(p):  # mapUnknownPlayers: nearest unseen member of that team
+        if not (unknown >> j) & 1:
+            continue
+        # where the see put it (the first loop's values: wp[a] has not changed since)
+        rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
+                                                neck_deg, exact)
+        if loc:
+            cg = cq * cn - sq * sn
+            sg = sq * cn + cq * sn
+        ux = wp[a, 0] + qd * cg
+        uy = wp[a, 1] + qd * sg
+        same_team = own_first <= j < own_first + own_count
+        first = own_first if same_team else (n if own_first == 0 else 0)
+        count = own_count if same_team else (m if own_first == 0 else n)
         target = -1
         best = 1e18
         for q in range(first, first + count):
             if q == a or wconf[a, q] >= 1.0 or wconf[a, q] < PLAYER_CONF_THR:
                 continue
-            dq = (wp[q, 0] - ux[u]) ** 2 + (wp[q, 1] - uy[u]) ** 2
+            dq = (wp[q, 0] - ux) ** 2 + (wp[q, 1] - uy) ** 2
             if dq < best:
                 best = dq
                 target = q
         if target >= 0:
-            wp[target, 0] = ux[u]
-            wp[target, 1] = uy[u]
+            wp[target, 0] = ux
+            wp[target, 1] = uy
             wconf[a, target] = 1.0
     # the ball
-    rx, ry, d, qd, cq, sq, cg, sg = _look(pos, a, ball, ba, neck, neck_deg, exact)
+    rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[ball, 0] - ax, pos[ball, 1] - ay, ba, neck,
+                                            neck_deg, exact)
     if loc:
         cg = cq * cn - sq * sn
         sg = sq * cn + cq * sn
@@ -808,8 +837,13 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
     if qd > pr[L.KICKABLE_DIST]:
         first = n if a < n else 0
         count = m if a < n else n
+        kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
+        bx = wp[ball, 0]
+        by = wp[ball, 1]
         for j in range(first, first + count):
-            if kickable(wp, j, ball, pr):
+            dx = bx - wp[j, 0]
+            dy = by - wp[j, 1]
+            if dx * dx + dy * dy <= kd2:
                 opp_has = True
                 break
     s = math.sqrt(vx * vx + vy * vy)

@@ -71,18 +71,27 @@ def intercept(i, pos, vel, body, n_players, pr):
     steady-state speed plus one turn when it faces more than 12 degrees away.
     """
     ball = n_players
+    speed, reach, decay = intercept_params(pr)
+    return intercept_s(pos[i, 0], pos[i, 1], body[i], pos[ball, 0], pos[ball, 1], vel[ball, 0],
+                       vel[ball, 1], speed, reach, decay)
+
+
+@njit(cache=True, inline="always")
+def intercept_params(pr):
+    """(speed, reach, ball decay): the parameters intercept_s reads."""
     speed = min(pr[L.PLAYER_SPEED_MAX], pr[L.EFFORT] * pr[L.MAX_POWER] * pr[L.DASH_POWER_RATE]
                 / (1.0 - pr[L.PLAYER_DECAY]))
-    reach = 0.85 * pr[L.KICKABLE_DIST]
+    return speed, 0.85 * pr[L.KICKABLE_DIST], pr[L.BALL_DECAY]
+
+
+@njit(cache=True)
+def intercept_s(px, py, b, cx, cy, cvx, cvy, speed, reach, decay):
+    """intercept for a player at (px, py) with body angle b and the ball at (cx, cy) moving
+    (cvx, cvy), intercept_params (speed, reach, decay) given: scalars only, so a loop calling
+    it holds no array references (numba counts those atomically)."""
     cos_thr = math.cos(MIN_TURN_THRESHOLD)
-    cb = math.cos(body[i])
-    sb = math.sin(body[i])
-    px = pos[i, 0]
-    py = pos[i, 1]
-    cx = pos[ball, 0]
-    cy = pos[ball, 1]
-    cvx = vel[ball, 0]
-    cvy = vel[ball, 1]
+    cb = math.cos(b)
+    sb = math.sin(b)
     for t in range(INTERCEPT_HORIZON):
         dx = cx - px
         dy = cy - py
@@ -99,8 +108,8 @@ def intercept(i, pos, vel, body, n_players, pr):
             return float(math.ceil(steps)), cx, cy
         cx += cvx
         cy += cvy
-        cvx *= pr[L.BALL_DECAY]
-        cvy *= pr[L.BALL_DECAY]
+        cvx *= decay
+        cvy *= decay
     return float(INTERCEPT_HORIZON), cx, cy
 
 
@@ -493,16 +502,22 @@ def _move_cs(tx, ty, cycles, dist_back, px, py, vx, vy, b, cb, sb, mp):
 @njit(cache=True, inline="always")
 def ut_cycles_for_distance(dist, speed, pr):
     """predictNrCyclesForDistance: full-power dashes (from ``speed``) to come within kickable."""
+    return _cycles_for_distance(dist, speed, move_params(pr))
+
+
+@njit(cache=True, inline="always")
+def _cycles_for_distance(dist, speed, mp):
+    """ut_cycles_for_distance with move_params mp."""
     prev = -1.0
     c = 0
-    kick = pr[L.KICKABLE_DIST]
+    kick = mp[M_KICK]
     while dist > kick and (abs(speed - prev) > EPS or speed < 0.3) and c < 40:
         prev = speed
-        speed = min(speed + pr[L.MAX_POWER] * pr[L.DASH_POWER_RATE], pr[L.PLAYER_SPEED_MAX])
+        speed = min(speed + mp[M_MAX_POWER] * mp[M_DASH_RATE], mp[M_SPEED_MAX])
         dist = max(0.0, dist - speed)
-        speed *= pr[L.PLAYER_DECAY]
+        speed *= mp[M_DECAY]
         c += 1
-    speed /= pr[L.PLAYER_DECAY]
+    speed /= mp[M_DECAY]
     if dist > kick:
         c += int(math.ceil((dist - kick) / speed))
     return max(0, c)
@@ -521,23 +536,25 @@ def ut_cycles_to_point(k, tx, ty, own, pos, vel, body, pr):
 NO_CAP = 1 << 30
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
     """ut_cycles_to_point, except that a count that reaches ``cap`` is returned at once (the
     answer is then some value >= cap, not the exact one)."""
-    kick = pr[L.KICKABLE_DIST]
-    px = pos[k, 0]
-    py = pos[k, 1]
+    return _cycles_to_point_s(tx, ty, own, pos[k, 0], pos[k, 1], vel[k, 0], vel[k, 1], body[k],
+                              move_params(pr), cap)
+
+
+@njit(cache=True)
+def _cycles_to_point_s(tx, ty, own, px, py, vx, vy, b, mp, cap):
+    """_cycles_to_point_cap for a player at (px, py) moving (vx, vy) with body angle b,
+    move_params mp: scalars only (the prediction loops call it without array references)."""
+    kick = mp[M_KICK]
     if math.sqrt((tx - px) ** 2 + (ty - py) ** 2) < kick:
         return 0
     ang_des = math.atan2(ty - py, tx - px)
-    vx = vel[k, 0]
-    vy = vel[k, 1]
-    b = body[k]
     cb = math.cos(b)
     sb = math.sin(b)
     c = 0
-    mp = move_params(pr)
     ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, mp)
     while (ct == CMD_TURN or (abs(norm_angle(b - ang_des)) > CYCLES_TURN_ANGLE
                               and ct == CMD_DASH and arg < 0.0)) and c < 50:
@@ -550,7 +567,7 @@ def _cycles_to_point_cap(k, tx, ty, own, pos, vel, body, pr, cap):
         ct, arg = _move_cs(tx, ty, 1, MOVE_DIST_BACK, px, py, vx, vy, b, cb, sb, mp)
     if not own:
         dv = vx * cb + vy * sb
-        return c + ut_cycles_for_distance(math.sqrt((px - tx) ** 2 + (py - ty) ** 2), dv, pr)
+        return c + _cycles_for_distance(math.sqrt((px - tx) ** 2 + (py - ty) ** 2), dv, mp)
     guard = 0
     while math.sqrt((tx - px) ** 2 + (ty - py) ** 2) > kick and guard < 100:
         if c >= cap:
@@ -603,6 +620,7 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
     in full for the answer's player.
     """
     smax = pr[L.PLAYER_SPEED_MAX]
+    mp = move_params(pr)
     best_k = -1
     best_t = -1
     best_cut = False
@@ -615,7 +633,8 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
         for k in range(first, first + count):
             if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / smax < t + 1:
                 cap = min(mint, t + 1)
-                c = _cycles_to_point_cap(k, x, y, k == own, pos, vel, body, pr, cap)
+                c = _cycles_to_point_s(x, y, k == own, pos[k, 0], pos[k, 1], vel[k, 0],
+                                       vel[k, 1], body[k], mp, cap)
                 if c >= cap and cap < mint:
                     cut = True  # c is a stand-in >= t + 1: kt may not be the exact argmin
                 if c < mint:
@@ -632,7 +651,8 @@ def ut_fastest_to_ball(first, count, own, pos, vel, body, ball, pr):
         mint = 100
         for k in range(first, first + count):
             if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / smax < best_t + 1:
-                c = _cycles_to_point_cap(k, x, y, k == own, pos, vel, body, pr, mint)
+                c = _cycles_to_point_s(x, y, k == own, pos[k, 0], pos[k, 1], vel[k, 0],
+                                       vel[k, 1], body[k], mp, mint)
                 if c < mint:
                     mint = c
                     best_k = k
@@ -654,13 +674,15 @@ def ut_fastest_keeper_with_takers(n, m, own, pos, vel, body, ball, pr):
     """
     k, tk = ut_fastest_to_ball(0, n, own, pos, vel, body, ball, pr)
     smax = pr[L.PLAYER_SPEED_MAX]
+    mp = move_params(pr)
     b0x, b0y, b0vx, b0vy, bd = ball_roll_state(pos, vel, ball, pr)
     for t in range(min(tk, int(pr[L.WHEN_TO_INTERCEPT]))):
         x, y = _ball_at(t, b0x, b0y, b0vx, b0vy, bd)
         taken = False
         for j in range(n, n + m):
             if math.sqrt((pos[j, 0] - x) ** 2 + (pos[j, 1] - y) ** 2) / smax < t + 1:
-                if _cycles_to_point_cap(j, x, y, False, pos, vel, body, pr, t + 1) <= t:
+                if _cycles_to_point_s(x, y, False, pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1],
+                                      body[j], mp, t + 1) <= t:
                     taken = True
                     break
         if not taken:
@@ -669,7 +691,8 @@ def ut_fastest_keeper_with_takers(n, m, own, pos, vel, body, ball, pr):
         kbest = -1
         for q in range(n):
             if math.sqrt((pos[q, 0] - x) ** 2 + (pos[q, 1] - y) ** 2) / smax < best:
-                c = ut_cycles_to_point(q, x, y, q == own, pos, vel, body, pr)
+                c = _cycles_to_point_s(x, y, q == own, pos[q, 0], pos[q, 1], vel[q, 0],
+                                       vel[q, 1], body[q], mp, NO_CAP)
                 if c < best:
                     best = c
                     kbest = q
@@ -694,13 +717,16 @@ def ut_cycles_to_ball(k, pos, vel, body, ball, pr):
     yp = -1000.0
     limit = int(pr[L.WHEN_TO_INTERCEPT])
     bvx, bvy, bd = vel[ball, 0], vel[ball, 1], pr[L.BALL_DECAY]
+    smax = pr[L.PLAYER_SPEED_MAX]
+    mp = move_params(pr)
+    kx, ky, kvx, kvy, kb = pos[k, 0], pos[k, 1], vel[k, 0], vel[k, 1], body[k]
     while c <= to_obj and c < limit and math.sqrt((x - xp) ** 2 + (y - yp) ** 2) > EPS:
         c += 1
         xp = x
         yp = y
         x, y = _ball_at(c, bx, by, bvx, bvy, bd)
-        if math.sqrt((pos[k, 0] - x) ** 2 + (pos[k, 1] - y) ** 2) / pr[L.PLAYER_SPEED_MAX] < c + 1:
-            to_obj = ut_cycles_to_point(k, x, y, False, pos, vel, body, pr)
+        if math.sqrt((kx - x) ** 2 + (ky - y) ** 2) / smax < c + 1:
+            to_obj = _cycles_to_point_s(x, y, False, kx, ky, kvx, kvy, kb, mp, NO_CAP)
     return to_obj
 
 
@@ -1247,7 +1273,7 @@ def ut_hold_ball(i, opp_first, opp_count, ratio, side, pos, vel, body, ctype, ca
     ut_kick_ball_close_to_body(i, ang, ratio, pos, vel, body, ctype, carg1, carg2, n_players, pr)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def ut_n_in_cone(first, count, width, sx, sy, ex, ey, pos):
     """getNrInSetInCone: players of first..first+count-1 in the cone from (sx, sy) to (ex, ey):
     within width x (distance along the line) of it, projecting between the ends, and closer to
