@@ -253,117 +253,133 @@ def sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ct
                  carg2, predict_players, exact):
     """updateAfterSenseMessage of agent a: own state from sense_body, the ball and (if asked)
     the other players predicted one cycle (module docstring)."""
+    sense_players(1 << a, (1 << a) if predict_players else 0, pos, vel, body, n, m, pr, wpos,
+                  wvel, wbody, wconf, wloc, ctype, carg1, carg2, exact)
+
+
+@njit(cache=True)
+def sense_players(who, predict, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ctype,
+                  carg1, carg2, exact):
+    """sense_update of every agent a with bit a of ``who`` set, its other players predicted if
+    bit a of ``predict`` is set. An agent's update reads the truth and writes only its own row
+    of the world model, so the order of the agents does not matter; one call per cycle (numba
+    counts the references of every array argument of a call, atomically)."""
     p = n + m
     ball = p
-    b_cmd = wbody[a, a]  # the body its command was sent with
-    # own body angle: the turn it sent, at the speed it believed it had
-    if ctype[a] == CMD_TURN:
-        speed = math.sqrt(wvel[a, a, 0] ** 2 + wvel[a, a, 1] ** 2)
-        moment = clamp(carg1[a], pr[L.MIN_MOMENT], pr[L.MAX_MOMENT]) * DEG
-        wbody[a, a] = norm_angle(wbody[a, a] + moment / (1.0 + pr[L.INERTIA_MOMENT] * speed))
-    # ball: its own kick if it kicked a ball it believed kickable, else it rolls
-    kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
-    kx = wpos[a, ball, 0] - wpos[a, a, 0]
-    ky = wpos[a, ball, 1] - wpos[a, a, 1]
-    kicked = ctype[a] == CMD_KICK and kx * kx + ky * ky <= kd2
-    if kicked:
-        power = carg1[a]
-        kdir = carg2[a]
-        if pr[L.UT_INT_COMMANDS] > 0.0:  # predictBallInfoAfterCommand's (int) casts
-            power = float(int(power))
-            kdir = float(int(kdir))
-        ax, ay = kick_accel(wpos[a, a, 0], wpos[a, a, 1], wbody[a, a], wpos[a, ball, 0],
-                            wpos[a, ball, 1], power, kdir, pr)
-        bvx = wvel[a, ball, 0] + ax
-        bvy = wvel[a, ball, 1] + ay
-        s = math.sqrt(bvx * bvx + bvy * bvy)
-        if s > pr[L.BALL_SPEED_MAX]:
-            bvx *= pr[L.BALL_SPEED_MAX] / s
-            bvy *= pr[L.BALL_SPEED_MAX] / s
-        wvel[a, ball, 0] = bvx
-        wvel[a, ball, 1] = bvy
-    wpos[a, ball, 0] += wvel[a, ball, 0]
-    wpos[a, ball, 1] += wvel[a, ball, 1]
-    wvel[a, ball, 0] *= pr[L.BALL_DECAY]
-    wvel[a, ball, 1] *= pr[L.BALL_DECAY]
-    if not kicked:
-        first = n if a < n else 0
-        count = m if a < n else n
-        bx = wpos[a, ball, 0]
-        by = wpos[a, ball, 1]
-        for j in range(first, first + count):
-            dx = bx - wpos[a, j, 0]
-            dy = by - wpos[a, j, 1]
-            if dx * dx + dy * dy <= kd2:  # an opponent has it: the ball stops
-                wvel[a, ball, 0] = 0.0
-                wvel[a, ball, 1] = 0.0
-                break
-    # own position: moved by the sensed speed / decay; velocity = the sensed one; after a
-    # collision (KeepawayParams.wm_collision) the command's prediction, and the ball bounced
-    svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
-    hit = False
-    with_ball = False
-    px = 0.0
-    py = 0.0
-    if pr[L.WM_COLLISION] > 0.0:
-        hit, dball, px, py = sensed_collision(
-            ctype[a], carg1[a], wpos[a, a, 0], wpos[a, a, 1], wvel[a, a, 0], wvel[a, a, 1], b_cmd,
-            wpos[a, ball, 0], wpos[a, ball, 1], svx, svy, pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE],
-            move_params(pr))
-        if hit:
-            dplayer = 1000.0  # getClosestInSetTo(OBJECT_SET_PLAYERS, agent): UvA's start value
-            for j in range(n + m):
-                if j != a and wconf[a, j] >= PLAYER_CONF_THR:
-                    dplayer = min(dplayer, math.sqrt((wpos[a, j, 0] - wpos[a, a, 0]) ** 2
-                                                     + (wpos[a, j, 1] - wpos[a, a, 1]) ** 2))
-            with_ball = dball < dplayer
-    if hit:
-        if with_ball:  # updateBallForCollision
-            ang = math.atan2(wpos[a, ball, 1] - py, wpos[a, ball, 0] - px)
-            wpos[a, ball, 0] = px + COLL_BALL_GAP * math.cos(ang)
-            wpos[a, ball, 1] = py + COLL_BALL_GAP * math.sin(ang)
-            wvel[a, ball, 0] *= COLL_BALL_VEL
-            wvel[a, ball, 1] *= COLL_BALL_VEL
-        wpos[a, a, 0] = px
-        wpos[a, a, 1] = py
-    else:
-        wpos[a, a, 0] += svx / pr[L.PLAYER_DECAY]
-        wpos[a, a, 1] += svy / pr[L.PLAYER_DECAY]
-    wvel[a, a, 0] = svx
-    wvel[a, a, 1] = svy
-    if not exact and pr[L.WM_LOCALISATION] > 0.0:
-        # updateParticlesAgent(vel, true): the sensed velocity itself (UT adds vel after
-        # predictStateAfterDash decayed it; the next see replaces it by velocity / decay)
-        move_particles(wloc[a], svx, svy, True)
-    # other players
-    own_first = 0 if a < n else n
-    own_count = n if a < n else m
-    fast = -2
-    bvx = wvel[a, ball, 0]
-    for j in range(p):
-        if j == a or wconf[a, j] < PLAYER_CONF_THR:
+    for a in range(p):
+        if not (who >> a) & 1:
             continue
-        teammate = own_first <= j < own_first + own_count
-        if predict_players:
-            if teammate:
-                if j != own_first:  # Trilearn never predicts teammate number 1
-                    wpos[a, j, 0] += wvel[a, j, 0]
-                    wpos[a, j, 1] += wvel[a, j, 1]
-            else:
-                if fast == -2:
-                    fast = fastest_opponent(a, n, m, wpos, wvel, wbody, pr)
-                if j == fast:
-                    ang = math.atan2(wpos[a, ball, 1] - wpos[a, j, 1],
-                                     wpos[a, ball, 0] - wpos[a, j, 0])
-                    wpos[a, j, 0] += OPP_STEP_FASTEST * math.cos(ang)
-                    wpos[a, j, 1] += OPP_STEP_FASTEST * math.sin(ang)
-                elif bvx > 0.0:
-                    wpos[a, j, 0] += 0.5 if bvx > 1.0 else 0.25
+        predict_players = ((predict >> a) & 1) == 1
+        b_cmd = wbody[a, a]  # the body its command was sent with
+        # own body angle: the turn it sent, at the speed it believed it had
+        if ctype[a] == CMD_TURN:
+            speed = math.sqrt(wvel[a, a, 0] ** 2 + wvel[a, a, 1] ** 2)
+            moment = clamp(carg1[a], pr[L.MIN_MOMENT], pr[L.MAX_MOMENT]) * DEG
+            wbody[a, a] = norm_angle(wbody[a, a] + moment / (1.0 + pr[L.INERTIA_MOMENT] * speed))
+        # ball: its own kick if it kicked a ball it believed kickable, else it rolls
+        kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
+        kx = wpos[a, ball, 0] - wpos[a, a, 0]
+        ky = wpos[a, ball, 1] - wpos[a, a, 1]
+        kicked = ctype[a] == CMD_KICK and kx * kx + ky * ky <= kd2
+        if kicked:
+            power = carg1[a]
+            kdir = carg2[a]
+            if pr[L.UT_INT_COMMANDS] > 0.0:  # predictBallInfoAfterCommand's (int) casts
+                power = float(int(power))
+                kdir = float(int(kdir))
+            ax, ay = kick_accel(wpos[a, a, 0], wpos[a, a, 1], wbody[a, a], wpos[a, ball, 0],
+                                wpos[a, ball, 1], power, kdir, pr)
+            bvx = wvel[a, ball, 0] + ax
+            bvy = wvel[a, ball, 1] + ay
+            s = math.sqrt(bvx * bvx + bvy * bvy)
+            if s > pr[L.BALL_SPEED_MAX]:
+                bvx *= pr[L.BALL_SPEED_MAX] / s
+                bvy *= pr[L.BALL_SPEED_MAX] / s
+            wvel[a, ball, 0] = bvx
+            wvel[a, ball, 1] = bvy
+        wpos[a, ball, 0] += wvel[a, ball, 0]
+        wpos[a, ball, 1] += wvel[a, ball, 1]
+        wvel[a, ball, 0] *= pr[L.BALL_DECAY]
+        wvel[a, ball, 1] *= pr[L.BALL_DECAY]
+        if not kicked:
+            first = n if a < n else 0
+            count = m if a < n else n
+            bx = wpos[a, ball, 0]
+            by = wpos[a, ball, 1]
+            for j in range(first, first + count):
+                dx = bx - wpos[a, j, 0]
+                dy = by - wpos[a, j, 1]
+                if dx * dx + dy * dy <= kd2:  # an opponent has it: the ball stops
+                    wvel[a, ball, 0] = 0.0
+                    wvel[a, ball, 1] = 0.0
+                    break
+        # own position: moved by the sensed speed / decay; velocity = the sensed one; after a
+        # collision (KeepawayParams.wm_collision) the command's prediction, and the ball bounced
+        svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
+        hit = False
+        with_ball = False
+        px = 0.0
+        py = 0.0
+        if pr[L.WM_COLLISION] > 0.0:
+            hit, dball, px, py = sensed_collision(
+                ctype[a], carg1[a], wpos[a, a, 0], wpos[a, a, 1], wvel[a, a, 0], wvel[a, a, 1],
+                b_cmd, wpos[a, ball, 0], wpos[a, ball, 1], svx, svy,
+                pr[L.PLAYER_SIZE] + pr[L.BALL_SIZE], move_params(pr))
+            if hit:
+                # getClosestInSetTo(OBJECT_SET_PLAYERS, agent): UvA's start value
+                dplayer = 1000.0
+                for j in range(n + m):
+                    if j != a and wconf[a, j] >= PLAYER_CONF_THR:
+                        dplayer = min(dplayer, math.sqrt((wpos[a, j, 0] - wpos[a, a, 0]) ** 2
+                                                         + (wpos[a, j, 1] - wpos[a, a, 1]) ** 2))
+                with_ball = dball < dplayer
+        if hit:
+            if with_ball:  # updateBallForCollision
+                ang = math.atan2(wpos[a, ball, 1] - py, wpos[a, ball, 0] - px)
+                wpos[a, ball, 0] = px + COLL_BALL_GAP * math.cos(ang)
+                wpos[a, ball, 1] = py + COLL_BALL_GAP * math.sin(ang)
+                wvel[a, ball, 0] *= COLL_BALL_VEL
+                wvel[a, ball, 1] *= COLL_BALL_VEL
+            wpos[a, a, 0] = px
+            wpos[a, a, 1] = py
+        else:
+            wpos[a, a, 0] += svx / pr[L.PLAYER_DECAY]
+            wpos[a, a, 1] += svy / pr[L.PLAYER_DECAY]
+        wvel[a, a, 0] = svx
+        wvel[a, a, 1] = svy
+        if not exact and pr[L.WM_LOCALISATION] > 0.0:
+            # updateParticlesAgent(vel, true): the sensed velocity itself (UT adds vel after
+            # predictStateAfterDash decayed it; the next see replaces it by velocity / decay)
+            move_particles(wloc[a], svx, svy, True)
+        # other players
+        own_first = 0 if a < n else n
+        own_count = n if a < n else m
+        fast = -2
+        bvx = wvel[a, ball, 0]
+        for j in range(p):
+            if j == a or wconf[a, j] < PLAYER_CONF_THR:
+                continue
+            teammate = own_first <= j < own_first + own_count
+            if predict_players:
+                if teammate:
+                    if j != own_first:  # Trilearn never predicts teammate number 1
+                        wpos[a, j, 0] += wvel[a, j, 0]
+                        wpos[a, j, 1] += wvel[a, j, 1]
                 else:
-                    wpos[a, j, 0] -= 0.5 if bvx < -1.0 else 0.25
-        if not teammate or j != own_first:
-            wvel[a, j, 0] *= pr[L.PLAYER_DECAY]
-            wvel[a, j, 1] *= pr[L.PLAYER_DECAY]
+                    if fast == -2:
+                        fast = fastest_opponent(a, n, m, wpos, wvel, wbody, pr)
+                    if j == fast:
+                        ang = math.atan2(wpos[a, ball, 1] - wpos[a, j, 1],
+                                         wpos[a, ball, 0] - wpos[a, j, 0])
+                        wpos[a, j, 0] += OPP_STEP_FASTEST * math.cos(ang)
+                        wpos[a, j, 1] += OPP_STEP_FASTEST * math.sin(ang)
+                    elif bvx > 0.0:
+                        wpos[a, j, 0] += 0.5 if bvx > 1.0 else 0.25
+                    else:
+                        wpos[a, j, 0] -= 0.5 if bvx < -1.0 else 0.25
+            if not teammate or j != own_first:
+                wvel[a, j, 0] *= pr[L.PLAYER_DECAY]
+                wvel[a, j, 1] *= pr[L.PLAYER_DECAY]
 
 
 # ---- see ----
@@ -704,158 +720,171 @@ def see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, nois
     docstring. noise[off + a*(2P-1) ...]: its far-object uniforms (ball, then 2 per player);
     wloc[a]: its localisation particles (KeepawayParams.wm_localisation). Returns True if the
     see gave the ball's change fields (UvA setTimeChangeInformation, read by hear.py)."""
+    return see_players(1 << a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
+                       off, exact) != 0
+
+
+@njit(cache=True)
+def see_players(who, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise, off, exact):
+    """see_update of every agent a with bit a of ``who`` set (one call per cycle, as
+    sense_players); returns the bit mask of those whose see gave the ball's change fields."""
     p = n + m
     ball = p
-    wp = wpos[a]
-    wv = wvel[a]
-    u0 = off + a * (2 * p - 1)
-    ba = body[a]
-    # own state: neck angle from the line (the true one to a degree), position true or
-    # localised from the flags (then the neck angle from the flags too), velocity
-    if exact:
-        neck = ba
-        neck_deg = 0
-    else:
-        neck_deg = int(np.rint(_wrap(ba) / DEG))
-        neck = _wrap(neck_deg * DEG)
-    wbody[a, a] = neck
-    loc = not exact and pr[L.WM_LOCALISATION] > 0.0
-    if loc:
-        svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
-        wp[a, 0], wp[a, 1], neck = localise(wloc[a], pos[a, 0], pos[a, 1], ba, neck_deg, svx,
-                                            svy, pr)
-        wbody[a, a] = neck
-    else:
-        wp[a, 0] = pos[a, 0]
-        wp[a, 1] = pos[a, 1]
-    cn = math.cos(neck)
-    sn = math.sin(neck)
-    svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
-    wv[a, 0] = svx
-    wv[a, 1] = svy
-    wconf[a, a] = 1.0
-    own_first = 0 if a < n else n
-    own_count = n if a < n else m
-    unknown = 0  # bit j: player j seen without a number (mapped below)
-    ax = pos[a, 0]
-    ay = pos[a, 1]
-    k = 0
-    for j in range(p):
-        if j == a:
+    chg_mask = 0
+    for a in range(p):
+        if not (who >> a) & 1:
             continue
-        k += 1
-        rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
-                                                neck_deg, exact)
-        if loc:
-            cg = cq * cn - sq * sn
-            sg = sq * cn + cq * sn
-        gx = wp[a, 0] + qd * cg
-        gy = wp[a, 1] + qd * sg
-        if not exact and qd > UNUM_FAR_LENGTH:
-            if _far(qd, TEAM_FAR_LENGTH, TEAM_TOO_FAR_LENGTH) > noise[u0 + 2 * k - 1]:
-                continue  # not even the team: unusable
-            if _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) > noise[u0 + 2 * k]:
-                unknown |= 1 << j  # no number: mapped below
-                continue
-        wp[j, 0] = gx
-        wp[j, 1] = gy
-        wconf[a, j] = 1.0
-        dchg, achg = change_fields(rx, ry, d, qd, vel[j, 0] - vel[a, 0], vel[j, 1] - vel[a, 1],
-                                   exact)
-        w = achg * DEG * qd
-        rvx = dchg * cq - w * sq
-        rvy = dchg * sq + w * cq
-        vx = svx + rvx * cn - rvy * sn
-        vy = svy + rvx * sn + rvy * cn
-        s = math.sqrt(vx * vx + vy * vy)
-        if s >= (1.0 + pr[L.PLAYER_RAND]) * pr[L.PLAYER_SPEED_MAX]:
-            vx *= pr[L.PLAYER_SPEED_MAX] / s
-            vy *= pr[L.PLAYER_SPEED_MAX] / s
-        wv[j, 0] = vx
-        wv[j, 1] = vy
-        rb = _wrap(body[j] - ba)
+        u0 = off + a * (2 * p - 1)
+        ba = body[a]
+        # own state: neck angle from the line (the true one to a degree), position true or
+        # localised from the flags (then the neck angle from the flags too), velocity
         if exact:
-            wbody[a, j] = _wrap(neck + rb)
-        elif loc:
-            wbody[a, j] = _wrap(neck + int(np.rint(rb / DEG)) * DEG)
+            neck = ba
+            neck_deg = 0
         else:
-            wbody[a, j] = _wrap((neck_deg + int(np.rint(rb / DEG))) * DEG)
-    for j in range(p):  # mapUnknownPlayers: nearest unseen member of that team
-        if not (unknown >> j) & 1:
-            continue
-        # where the see put it (the first loop's values: wp[a] has not changed since)
-        rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
+            neck_deg = int(np.rint(_wrap(ba) / DEG))
+            neck = _wrap(neck_deg * DEG)
+        wbody[a, a] = neck
+        loc = not exact and pr[L.WM_LOCALISATION] > 0.0
+        if loc:
+            svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
+            lx, ly, neck = localise(wloc[a], pos[a, 0], pos[a, 1], ba, neck_deg, svx, svy, pr)
+            wpos[a, a, 0] = lx
+            wpos[a, a, 1] = ly
+            wbody[a, a] = neck
+        else:
+            wpos[a, a, 0] = pos[a, 0]
+            wpos[a, a, 1] = pos[a, 1]
+        cn = math.cos(neck)
+        sn = math.sin(neck)
+        svx, svy = sensed_velocity(a, pos, vel, body, wbody, exact)
+        wvel[a, a, 0] = svx
+        wvel[a, a, 1] = svy
+        wconf[a, a] = 1.0
+        own_first = 0 if a < n else n
+        own_count = n if a < n else m
+        unknown = 0  # bit j: player j seen without a number (mapped below)
+        ax = pos[a, 0]
+        ay = pos[a, 1]
+        k = 0
+        for j in range(p):
+            if j == a:
+                continue
+            k += 1
+            rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
+                                                    neck_deg, exact)
+            if loc:
+                cg = cq * cn - sq * sn
+                sg = sq * cn + cq * sn
+            gx = wpos[a, a, 0] + qd * cg
+            gy = wpos[a, a, 1] + qd * sg
+            if not exact and qd > UNUM_FAR_LENGTH:
+                if _far(qd, TEAM_FAR_LENGTH, TEAM_TOO_FAR_LENGTH) > noise[u0 + 2 * k - 1]:
+                    continue  # not even the team: unusable
+                if _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) > noise[u0 + 2 * k]:
+                    unknown |= 1 << j  # no number: mapped below
+                    continue
+            wpos[a, j, 0] = gx
+            wpos[a, j, 1] = gy
+            wconf[a, j] = 1.0
+            dchg, achg = change_fields(rx, ry, d, qd, vel[j, 0] - vel[a, 0], vel[j, 1] - vel[a, 1],
+                                       exact)
+            w = achg * DEG * qd
+            rvx = dchg * cq - w * sq
+            rvy = dchg * sq + w * cq
+            vx = svx + rvx * cn - rvy * sn
+            vy = svy + rvx * sn + rvy * cn
+            s = math.sqrt(vx * vx + vy * vy)
+            if s >= (1.0 + pr[L.PLAYER_RAND]) * pr[L.PLAYER_SPEED_MAX]:
+                vx *= pr[L.PLAYER_SPEED_MAX] / s
+                vy *= pr[L.PLAYER_SPEED_MAX] / s
+            wvel[a, j, 0] = vx
+            wvel[a, j, 1] = vy
+            rb = _wrap(body[j] - ba)
+            if exact:
+                wbody[a, j] = _wrap(neck + rb)
+            elif loc:
+                wbody[a, j] = _wrap(neck + int(np.rint(rb / DEG)) * DEG)
+            else:
+                wbody[a, j] = _wrap((neck_deg + int(np.rint(rb / DEG))) * DEG)
+        for j in range(p):  # mapUnknownPlayers: nearest unseen member of that team
+            if not (unknown >> j) & 1:
+                continue
+            # where the see put it (the first loop's values: wpos[a, a] has not changed since)
+            rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
+                                                    neck_deg, exact)
+            if loc:
+                cg = cq * cn - sq * sn
+                sg = sq * cn + cq * sn
+            ux = wpos[a, a, 0] + qd * cg
+            uy = wpos[a, a, 1] + qd * sg
+            same_team = own_first <= j < own_first + own_count
+            first = own_first if same_team else (n if own_first == 0 else 0)
+            count = own_count if same_team else (m if own_first == 0 else n)
+            target = -1
+            best = 1e18
+            for q in range(first, first + count):
+                if q == a or wconf[a, q] >= 1.0 or wconf[a, q] < PLAYER_CONF_THR:
+                    continue
+                dq = (wpos[a, q, 0] - ux) ** 2 + (wpos[a, q, 1] - uy) ** 2
+                if dq < best:
+                    best = dq
+                    target = q
+            if target >= 0:
+                wpos[a, target, 0] = ux
+                wpos[a, target, 1] = uy
+                wconf[a, target] = 1.0
+        # the ball
+        rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[ball, 0] - ax, pos[ball, 1] - ay, ba, neck,
                                                 neck_deg, exact)
         if loc:
             cg = cq * cn - sq * sn
             sg = sq * cn + cq * sn
-        ux = wp[a, 0] + qd * cg
-        uy = wp[a, 1] + qd * sg
-        same_team = own_first <= j < own_first + own_count
-        first = own_first if same_team else (n if own_first == 0 else 0)
-        count = own_count if same_team else (m if own_first == 0 else n)
-        target = -1
-        best = 1e18
-        for q in range(first, first + count):
-            if q == a or wconf[a, q] >= 1.0 or wconf[a, q] < PLAYER_CONF_THR:
-                continue
-            dq = (wp[q, 0] - ux) ** 2 + (wp[q, 1] - uy) ** 2
-            if dq < best:
-                best = dq
-                target = q
-        if target >= 0:
-            wp[target, 0] = ux
-            wp[target, 1] = uy
-            wconf[a, target] = 1.0
-    # the ball
-    rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[ball, 0] - ax, pos[ball, 1] - ay, ba, neck,
-                                            neck_deg, exact)
-    if loc:
-        cg = cq * cn - sq * sn
-        sg = sq * cn + cq * sn
-    wp[ball, 0] = wp[a, 0] + qd * cg
-    wp[ball, 1] = wp[a, 1] + qd * sg
-    wconf[a, ball] = 1.0
-    vx = wv[ball, 0]
-    vy = wv[ball, 1]
-    chg = exact or _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) <= noise[u0]
-    if chg:
-        dchg, achg = change_fields(rx, ry, d, qd, vel[ball, 0] - vel[a, 0],
-                                   vel[ball, 1] - vel[a, 1], exact)
-        w = achg * DEG * qd
-        rvx = dchg * cq - w * sq
-        rvy = dchg * sq + w * cq
-        cx = svx + rvx * cn - rvy * sn
-        cy = svy + rvx * sn + rvy * cn
-        tol = 2.0 * pr[L.BALL_RAND] * math.sqrt(vx * vx + vy * vy)
-        if abs(cx - vx) <= tol and abs(cy - vy) <= tol:
-            cx = 0.5 * (cx + vx)
-            cy = 0.5 * (cy + vy)
-        vx = cx
-        vy = cy
-    opp_has = False
-    if qd > pr[L.KICKABLE_DIST]:
-        first = n if a < n else 0
-        count = m if a < n else n
-        kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
-        bx = wp[ball, 0]
-        by = wp[ball, 1]
-        for j in range(first, first + count):
-            dx = bx - wp[j, 0]
-            dy = by - wp[j, 1]
-            if dx * dx + dy * dy <= kd2:
-                opp_has = True
-                break
-    s = math.sqrt(vx * vx + vy * vy)
-    if opp_has:
-        vx = 0.0
-        vy = 0.0
-    elif s > (1.0 + pr[L.BALL_RAND]) * pr[L.BALL_SPEED_MAX]:
-        vx *= pr[L.BALL_SPEED_MAX] / s
-        vy *= pr[L.BALL_SPEED_MAX] / s
-    wv[ball, 0] = vx
-    wv[ball, 1] = vy
-    return chg
+        wpos[a, ball, 0] = wpos[a, a, 0] + qd * cg
+        wpos[a, ball, 1] = wpos[a, a, 1] + qd * sg
+        wconf[a, ball] = 1.0
+        vx = wvel[a, ball, 0]
+        vy = wvel[a, ball, 1]
+        chg = exact or _far(qd, UNUM_FAR_LENGTH, UNUM_TOO_FAR_LENGTH) <= noise[u0]
+        if chg:
+            dchg, achg = change_fields(rx, ry, d, qd, vel[ball, 0] - vel[a, 0],
+                                       vel[ball, 1] - vel[a, 1], exact)
+            w = achg * DEG * qd
+            rvx = dchg * cq - w * sq
+            rvy = dchg * sq + w * cq
+            cx = svx + rvx * cn - rvy * sn
+            cy = svy + rvx * sn + rvy * cn
+            tol = 2.0 * pr[L.BALL_RAND] * math.sqrt(vx * vx + vy * vy)
+            if abs(cx - vx) <= tol and abs(cy - vy) <= tol:
+                cx = 0.5 * (cx + vx)
+                cy = 0.5 * (cy + vy)
+            vx = cx
+            vy = cy
+        opp_has = False
+        if qd > pr[L.KICKABLE_DIST]:
+            first = n if a < n else 0
+            count = m if a < n else n
+            kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
+            bx = wpos[a, ball, 0]
+            by = wpos[a, ball, 1]
+            for j in range(first, first + count):
+                dx = bx - wpos[a, j, 0]
+                dy = by - wpos[a, j, 1]
+                if dx * dx + dy * dy <= kd2:
+                    opp_has = True
+                    break
+        s = math.sqrt(vx * vx + vy * vy)
+        if opp_has:
+            vx = 0.0
+            vy = 0.0
+        elif s > (1.0 + pr[L.BALL_RAND]) * pr[L.BALL_SPEED_MAX]:
+            vx *= pr[L.BALL_SPEED_MAX] / s
+            vy *= pr[L.BALL_SPEED_MAX] / s
+        wvel[a, ball, 0] = vx
+        wvel[a, ball, 1] = vy
+        if chg:
+            chg_mask |= 1 << a
+    return chg_mask
 
 
 @njit(cache=True)
@@ -877,10 +906,15 @@ def perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphas
     if mode == L.PERCEPTION_FULL:
         return
     t = ist[L.TOTAL_CYCLES]
+    late = 0
     for a in range(n + m):
         if sees_late(wphase[a], t):
-            if see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
-                          off, mode == L.PERCEPTION_EXACT):
+            late |= 1 << a
+    if late != 0:
+        chg = see_players(late, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
+                          off, mode == L.PERCEPTION_EXACT)
+        for a in range(n + m):
+            if (chg >> a) & 1:
                 wloc[a, LOC_BALL_CHG] = t
 
 
@@ -896,12 +930,19 @@ def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wl
         exact = mode == L.PERCEPTION_EXACT
         t = ist[L.TOTAL_CYCLES]
         _decay_confidence(n, m, wconf)
+        # each agent's sense_body, then its see if one is scheduled now (sense_players: the
+        # agents' updates are independent, so all senses come first, then all sees)
+        see = 0
         for a in range(n + m):
-            see = sees_now(wphase[a], t)
-            sense_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, ctype,
-                         carg1, carg2, not see, exact)
-            if see and see_update(a, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc,
-                                  noise, off, exact):
+            if sees_now(wphase[a], t):
+                see |= 1 << a
+        every = (1 << (n + m)) - 1
+        sense_players(every, every & ~see, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf,
+                      wloc, ctype, carg1, carg2, exact)
+        chg = see_players(see, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, noise,
+                          off, exact)
+        for a in range(n + m):
+            if (chg >> a) & 1:
                 wloc[a, LOC_BALL_CHG] = t
     mark_deciders(ist, wpos, n, m, pr)
 
