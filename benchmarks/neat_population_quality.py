@@ -37,6 +37,7 @@ VARIANTS = {
     "compatibility_1": {"compatibility_threshold": 1.0},
     "elitism_10": {"elitism": 10},
     "weight_power_0.1": {"weight_mutate_power": 0.1},
+    "elitism_10_episodes_25": {"elitism": 10, "episodes_per_genome": 25},
 }
 """the runs of docs/results.md's "Why NEAT levels off" (NeatParams overrides)"""
 
