@@ -68,6 +68,21 @@ def test_the_episodes_per_genome_sensitivity_run_differs_only_in_that():
     assert sc.champion_episodes == 200 and not sc.claims
 
 
+
+def test_the_elitism_sensitivity_run_differs_from_the_baseline_only_in_that():
+    """Its arms: the paper-scale NEAT baseline (300 h) and the same with elitism 10 and 25
+    episodes per genome."""
+    sc = load(str(SCENARIO_DIR / "paper_scale" / "neat_elitism_episodes.yaml"))
+    a, b = (to_dict(sc)["arms"][i]["target"] for i in (0, 1))
+    paper = load(str(SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper.yaml"))
+    baseline = {x["name"]: x for x in to_dict(paper)["arms"]}["neat"]["target"]
+    assert baseline == dict(b, hours=1000.0)
+    assert (a["params"].pop("episodes_per_genome"), a["params"].pop("elitism")) == (25, 10)
+    assert (b["params"].pop("episodes_per_genome"), b["params"].pop("elitism")) == (5, 2)
+    assert a == b and a["hours"] == 300.0 and a["population_parallel"]
+    assert sc.champion_episodes == 200 and not sc.claims
+
+
 def mutate(path: list, value):
     data = base()
     node = data
