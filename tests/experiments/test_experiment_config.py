@@ -68,7 +68,6 @@ def test_the_episodes_per_genome_sensitivity_run_differs_only_in_that():
     assert sc.champion_episodes == 200 and not sc.claims
 
 
-
 def test_the_elitism_sensitivity_run_differs_from_the_baseline_only_in_that():
     """Its arms: the paper-scale NEAT baseline (300 h) and the same with elitism 10 and 25
     episodes per genome."""
@@ -81,6 +80,25 @@ def test_the_elitism_sensitivity_run_differs_from_the_baseline_only_in_that():
     assert (b["params"].pop("episodes_per_genome"), b["params"].pop("elitism")) == (5, 2)
     assert a == b and a["hours"] == 300.0 and a["population_parallel"]
     assert sc.champion_episodes == 200 and not sc.claims
+
+
+def test_the_paper_scale_scenario_with_elitism_10_differs_only_in_neats_settings():
+    """ort_value_policy_paper with elitism 10 and 25 episodes per genome in both arms: the same
+    horizons, protocol and claims."""
+    sc = load(str(SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper_el10_ep25.yaml"))
+    paper = load(str(SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper.yaml"))
+    ours, theirs = to_dict(sc), to_dict(paper)
+    assert len(ours["arms"]) == len(theirs["arms"]) == 2
+    for a, b in zip(ours["arms"], theirs["arms"]):
+        assert (a["target"]["params"].pop("episodes_per_genome"),
+                a["target"]["params"].pop("elitism")) == (25, 10)
+        assert (b["target"]["params"].pop("episodes_per_genome"),
+                b["target"]["params"].pop("elitism")) == (5, 2)
+        assert a["name"] == b["name"] + "_el10_ep25"
+        assert {k: v for k, v in a.items() if k != "name"} \
+            == {k: v for k, v in b.items() if k != "name"}
+    for key in ("trials", "block_hours", "threshold_s", "champion_episodes", "claims"):
+        assert ours[key] == theirs[key], key
 
 
 def mutate(path: list, value):
