@@ -432,6 +432,17 @@ def _look_s(rx, ry, ba, neck, neck_deg, exact):
 
 
 @njit(cache=True, inline="always")
+def _seen_s(rx, ry, ba, neck, neck_deg, exact, loc, cn, sn, ox, oy):
+    """_look_s plus where the see puts the object: from (ox, oy), at the sent distance along the
+    sent direction turned by the neck (by its flag estimate, cos/sin cn, sn, when localised)."""
+    rx, ry, d, qd, cq, sq, cg, sg = _look_s(rx, ry, ba, neck, neck_deg, exact)
+    if loc:
+        cg = cq * cn - sq * sn
+        sg = sq * cn + cq * sn
+    return rx, ry, d, qd, cq, sq, ox + qd * cg, oy + qd * sg
+
+
+@njit(cache=True, inline="always")
 def _far(qd, far_length, too_far_length):
     """The server's probability of leaving a field out at sent distance qd."""
     return (qd - far_length) / (too_far_length - far_length)
@@ -771,13 +782,9 @@ def see_players(who, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, n
             if j == a:
                 continue
             k += 1
-            rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
-                                                    neck_deg, exact)
-            if loc:
-                cg = cq * cn - sq * sn
-                sg = sq * cn + cq * sn
-            gx = wpos[a, a, 0] + qd * cg
-            gy = wpos[a, a, 1] + qd * sg
+            rx, ry, d, qd, cq, sq, gx, gy = _seen_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
+                                                    neck_deg, exact, loc, cn, sn,
+                                                    wpos[a, a, 0], wpos[a, a, 1])
             if not exact and qd > UNUM_FAR_LENGTH:
                 if _far(qd, TEAM_FAR_LENGTH, TEAM_TOO_FAR_LENGTH) > noise[u0 + 2 * k - 1]:
                     continue  # not even the team: unusable
@@ -811,13 +818,8 @@ def see_players(who, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, n
             if not (unknown >> j) & 1:
                 continue
             # where the see put it (the first loop's values: wpos[a, a] has not changed since)
-            rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck,
-                                                    neck_deg, exact)
-            if loc:
-                cg = cq * cn - sq * sn
-                sg = sq * cn + cq * sn
-            ux = wpos[a, a, 0] + qd * cg
-            uy = wpos[a, a, 1] + qd * sg
+            ux, uy = _seen_s(pos[j, 0] - ax, pos[j, 1] - ay, ba, neck, neck_deg, exact, loc,
+                             cn, sn, wpos[a, a, 0], wpos[a, a, 1])[6:]
             same_team = own_first <= j < own_first + own_count
             first = own_first if same_team else (n if own_first == 0 else 0)
             count = own_count if same_team else (m if own_first == 0 else n)
@@ -835,13 +837,11 @@ def see_players(who, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, n
                 wpos[a, target, 1] = uy
                 wconf[a, target] = 1.0
         # the ball
-        rx, ry, d, qd, cq, sq, cg, sg = _look_s(pos[ball, 0] - ax, pos[ball, 1] - ay, ba, neck,
-                                                neck_deg, exact)
-        if loc:
-            cg = cq * cn - sq * sn
-            sg = sq * cn + cq * sn
-        wpos[a, ball, 0] = wpos[a, a, 0] + qd * cg
-        wpos[a, ball, 1] = wpos[a, a, 1] + qd * sg
+        rx, ry, d, qd, cq, sq, gx, gy = _seen_s(pos[ball, 0] - ax, pos[ball, 1] - ay, ba, neck,
+                                                neck_deg, exact, loc, cn, sn, wpos[a, a, 0],
+                                                wpos[a, a, 1])
+        wpos[a, ball, 0] = gx
+        wpos[a, ball, 1] = gy
         wconf[a, ball] = 1.0
         vx = wvel[a, ball, 0]
         vy = wvel[a, ball, 1]
