@@ -20,8 +20,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from keeper_agents.trainer import (CYCLES_PER_HOUR, TrainConfig, evaluate_policy,  # noqa: E402
-                                   make_task, train)
+from keeper_agents.trainer import TrainConfig, evaluate_policy, make_task, train  # noqa: E402
+from keepaway_sim.clock import CYCLES_PER_HOUR  # noqa: E402
 
 
 def kernel_policy(hours: float, seed: int) -> tuple[float, float]:

@@ -24,8 +24,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from keepaway_sim import curve_stats  # noqa: E402
 from keeper_agents.curves import plot_curves, read_curve  # noqa: E402
-from keeper_agents.trainer import (CYCLES_PER_HOUR, TrainConfig, evaluate_policy,  # noqa: E402
-                                   make_task, train)
+from keeper_agents.trainer import TrainConfig, evaluate_policy, make_task, train  # noqa: E402
+from keepaway_sim.clock import CYCLES_PER_HOUR  # noqa: E402
 
 
 def run_one(rep: str, hours: float, seed: int, out: str, wall_s: float, shared: bool) -> dict:
@@ -37,7 +37,7 @@ def run_one(rep: str, hours: float, seed: int, out: str, wall_s: float, shared: 
     n = len(r.hold_time_s)
     last = slice(int(n * 0.75), n)
     from keepaway_sim.kernel_cache import source_hash
-    summary = {"rep": rep, "seed": seed, "episodes": n, "sim_source": source_hash()[:12], "sim_hours": r.total_cycles / 36000,
+    summary = {"rep": rep, "seed": seed, "episodes": n, "sim_source": source_hash()[:12], "sim_hours": r.total_cycles / CYCLES_PER_HOUR,
                "wall_s": r.wall_s, "hours_per_wall_minute": r.hours_per_wall_minute,
                "final_quarter_hold_s": float(r.hold_time_s[last].mean())}
     Path(out, "summary.json").write_text(json.dumps(summary, indent=2))
@@ -47,7 +47,7 @@ def run_one(rep: str, hours: float, seed: int, out: str, wall_s: float, shared: 
 def run_policy(name: str, hours: float, seed: int) -> dict:
     ends, holds, cycles, wall = evaluate_policy(name, make_task(TrainConfig()), hours, seed)
     return {"policy": name, "seed": seed, "episodes": len(holds), "mean_hold_s": holds.mean(),
-            "cycles_per_s": cycles / wall, "hours_per_wall_minute": cycles / 36000 / wall * 60}
+            "cycles_per_s": cycles / wall, "hours_per_wall_minute": cycles / CYCLES_PER_HOUR / wall * 60}
 
 
 def fmt_ci(mean: float, ci: float) -> str:

@@ -30,6 +30,7 @@ from keeper_agents.neat_generations import (assign_and_advance, play_generation,
 from keeper_agents.representations import make_representation  # noqa: E402
 from keeper_agents.trainer import TrainConfig, keeper_seeds, train  # noqa: E402
 from keepaway_sim import TaskConfig  # noqa: E402
+from keepaway_sim.clock import CYCLES_PER_HOUR  # noqa: E402
 
 TARGET_HOURS = 700.0
 
@@ -89,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
             t2 = time.perf_counter()
             assign_and_advance(reps, play)
             t_play, t_neat = t_play + t2 - t1, t_neat + time.perf_counter() - t2
-            hours_used += sum(c for eps in play.cycles for c in eps) / 36_000
+            hours_used += sum(c for eps in play.cycles for c in eps) / CYCLES_PER_HOUR
             stepped += play.simulated_cycles
             gens += 1
         wall, cpu = time.perf_counter() - t0, time.process_time() - c0
@@ -97,7 +98,8 @@ def main(argv: list[str] | None = None) -> int:
         how = (f"{args.workers} worker processes" if pool is not None else
                f"{numba.get_num_threads()} numba thread(s)" if path != "per-cycle" else "1 process")
         print(f"population-parallel, {path} ({how}): {gens} generations, {hours_used:.2f} sim h "
-              f"of training, {stepped / 36_000:.2f} h stepped, in {wall:.1f} s (cpu {cpu:.1f} s) "
+              f"of training, {stepped / CYCLES_PER_HOUR:.2f} h stepped, in {wall:.1f} s "
+              f"(cpu {cpu:.1f} s) "
               f"= {rate:.1f} sim h / wall min; 700 h would take {TARGET_HOURS / rate:.1f} min "
               f"(playing {t_play:.1f} s, NEAT reproduction {t_neat:.1f} s)", flush=True)
     if pool is not None:
@@ -106,8 +108,9 @@ def main(argv: list[str] | None = None) -> int:
         cfg = TrainConfig(representation="neat", hours=hours_used, seed=args.seed,
                           params=params, shared=not args.independent)
         res = train(cfg)
-        ref = res.total_cycles / 36_000 / (res.wall_s / 60.0)
-        print(f"turn-taking on-line trainer (KeepawayGame): {res.total_cycles / 36_000:.2f} sim h "
+        ref = res.total_cycles / CYCLES_PER_HOUR / (res.wall_s / 60.0)
+        print("turn-taking on-line trainer (KeepawayGame): "
+              f"{res.total_cycles / CYCLES_PER_HOUR:.2f} sim h "
               f"in {res.wall_s:.1f} s = {ref:.1f} sim h / wall min; 700 h would take "
               f"{TARGET_HOURS / ref:.1f} min")
         for path, rate in rates.items():

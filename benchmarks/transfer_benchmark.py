@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from keepaway_sim import TaskConfig
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.curve_stats import sample_mean_ci
 from keeper_agents.representations import make_representation
 from keeper_agents.trainer import TrainConfig, train
@@ -75,7 +76,7 @@ def collect(sources: dict, n: int, seed: int) -> dict:
         res = play(task, reps, seed=seed, rows=n, record=True, record_agents=["keeper_0"])
         out[name] = res.experience
         print(f"collected {len(res.experience)} tuples of {name} in "
-              f"{time.perf_counter() - t0:.0f} s ({res.total_cycles / 36000:.2f} sim h)",
+              f"{time.perf_counter() - t0:.0f} s ({res.total_cycles / CYCLES_PER_HOUR:.2f} sim h)",
               flush=True)
     return out
 

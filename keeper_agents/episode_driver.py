@@ -13,9 +13,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.game import KeepawayGame, StepResult
 
-CYCLES_PER_HOUR = 36_000  # 100 ms cycles
 
 Decide = Callable[[int, np.ndarray, int], int]
 """decide(keeper, state, reward since its previous decision) -> macro action"""

@@ -22,9 +22,9 @@ from typing import Callable
 import numpy as np
 
 from keeper_agents.episode_driver import drive
-from keeper_agents.representations.neat_policy import CYCLE_S, NeatPolicy
+from keeper_agents.representations.neat_policy import NeatPolicy
+from keepaway_sim.clock import CYCLE_S, CYCLES_PER_HOUR
 
-CYCLES_PER_HOUR = 36_000
 CHUNK = 25
 """genomes whose games are stepped together (part of the game seeds: fixed, not a tuning knob)"""
 

@@ -17,12 +17,12 @@ from typing import Any, Callable
 
 import numpy as np
 
-from keeper_agents.episode_driver import (CYCLES_PER_HOUR, Decide, Driven, EndEpisode,
-                                          KeeperTeam, drive)
+from keeper_agents.episode_driver import Decide, Driven, EndEpisode, KeeperTeam, drive
 from keeper_agents.representations import load_representation, make_representation
 from keeper_agents.representations.base import Representation
 from keeper_agents.representations.registry import representation_class
 from keeper_agents.smdp_keeper import SmdpKeeper
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.outputs import atomic_write_text
 from keepaway_sim.typed import resolve_params
 from keepaway_sim.validation import check_number

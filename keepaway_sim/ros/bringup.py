@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 from keepaway_sim import TaskConfig
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.ros.processes import Child, end_with_ros2_parent
 
 # Signals that end a run the way Ctrl-C does: nodes stopped in order, bag closed, checkpoints saved.
@@ -244,7 +245,8 @@ class Progress(SimEvents):
         last = self.episodes[-1]
         recent = [e["duration_cycles"] for e in self.episodes[-50:]]
         rate = (last["total_cycles"] - cycles0) / (now - t)
-        print(f"episode {last['episode'] + 1:6d} | sim {last['total_cycles'] / 36000:6.3f} h | "
+        hours = last["total_cycles"] / CYCLES_PER_HOUR
+        print(f"episode {last['episode'] + 1:6d} | sim {hours:6.3f} h | "
               f"mean hold (last {len(recent)}) {0.1 * sum(recent) / len(recent):5.2f} s | "
               f"{rate:6.0f} cycles/s", flush=True)
         self._last = (now, last["total_cycles"])

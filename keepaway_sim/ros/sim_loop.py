@@ -20,6 +20,7 @@ import time
 
 import numpy as np
 
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.ros import topics as T
 from keepaway_sim.ros.wait_loop import WaitLoop
 
@@ -302,7 +303,6 @@ def warm_up(task, noise: bool) -> None:
             game.reset()
 
 
-CYCLES_PER_HOUR = 36_000
 MAX_WAIT_S = 0.2  # longest single wait: Ctrl-C (a Python handler) acts after it, not a cycle_ms
 
 

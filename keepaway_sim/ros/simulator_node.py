@@ -18,12 +18,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from keepaway_sim import KeepawayGame, TaskConfig
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.params import DEFAULT_PHYSICS, PHYSICS_PRESETS
 from keepaway_sim.ros.node_params import (
     ConfigError, Rule, config_from_flags, declare_config, explicit_flags, fail,
 )
-
-CYCLES_PER_HOUR = 36_000
 
 
 @dataclass(frozen=True)

@@ -4,12 +4,13 @@ from rclpy.duration import Duration
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
                        ReliabilityPolicy)
 
+from keepaway_sim.clock import CYCLE_S  # noqa: F401 (the nodes read T.CYCLE_S)
+
 EPISODES = "/keepaway/episodes"
 FIELD = "/keepaway/field"
 CLOCK = "/clock"
 # latched std_msgs/String from the recorder once it matched every topic it was asked to record
 RECORDER_READY = "/keepaway_recorder/ready"
-CYCLE_S = 0.1  # one Keepaway cycle of simulated time
 
 # Reliable with a deep history: a reader that lags (recorder, busy keeper) loses nothing unless it
 # falls more than DEPTH messages behind; keep_last never blocks the simulator.

@@ -17,6 +17,7 @@ import yaml
 from keeper_agents.checkpoint import CheckpointError
 from keeper_agents.representations import REGISTRY
 from keeper_agents.trainer import TrainConfig, make_task, resolved_config, train
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.cli.args import (SEED, Parser, add_force, existing_dir, existing_file, fail,
                                    number, task_name)
 from keepaway_sim.outputs import check_output_dir
@@ -102,7 +103,8 @@ def main(argv: list[str] | None = None) -> int:
         result = train(cfg, args.out, progress=not args.quiet)
     except (ValueError, TypeError, OSError, CheckpointError) as e:
         return fail("train", e)
-    summary = {"episodes": int(len(result.hold_time_s)), "sim_hours": result.total_cycles / 36000,
+    summary = {"episodes": int(len(result.hold_time_s)),
+               "sim_hours": result.total_cycles / CYCLES_PER_HOUR,
                "final_hold_s": float(result.hold_time_s[-200:].mean())
                if len(result.hold_time_s) else None,
                "sim_hours_per_wall_minute": round(result.hours_per_wall_minute, 2),

@@ -23,8 +23,8 @@ import numpy as np
 from keeper_agents.representations.base import Representation
 from keeper_agents.representations.input_scaling import default_input_scale
 from keeper_agents.representations.neat_batch import BatchNetwork
+from keepaway_sim.clock import CYCLE_S
 
-CYCLE_S = 0.1  # one simulator cycle in seconds
 PolicyFn = Callable[[np.ndarray], np.ndarray]
 
 

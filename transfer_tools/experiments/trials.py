@@ -16,9 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from keepaway_sim.clock import CYCLES_PER_HOUR
 from transfer_tools.experiments.config import ArmSpec, LearnerSpec, Scenario
-
-CYCLES_PER_HOUR = 36_000
 
 
 def derive_seed(*parts: int) -> int:
