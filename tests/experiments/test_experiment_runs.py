@@ -246,3 +246,19 @@ def test_report_collects_runs_and_keeps_hand_written_text(quick_runs, tmp_path):
     assert "champion played greedily for 3 episodes (the paper: 1,000)" in neat
     assert "champion played" not in text.split("### ort_task_transfer")[1].split("###")[0]
     assert report.main([str(tmp_path), "--out", str(doc)]) == 2  # not a finished run
+
+
+def test_report_labels_a_sensitivity_run_as_such():
+    """Arms without a source or method: "changed arm vs reference", and no "total" row (it
+    would repeat "target"); a transfer scenario keeps both."""
+    from transfer_tools.experiments.config import SCENARIO_DIR
+    from transfer_tools.experiments.report import comparison_axes, comparison_label
+    for path, label, axes in [
+            (SCENARIO_DIR / "paper_scale" / "neat_elitism_episodes.yaml",
+             "changed arm (T) vs reference (B)", ("target",)),
+            (SCENARIO_DIR / "paper_scale" / "ort_value_policy_paper_el10_ep25.yaml",
+             "transfer (T) vs baseline (B)", ("target", "total"))]:
+        cfg = to_dict(load(str(path)))
+        arms = {a["name"]: a for a in cfg["arms"]}
+        assert comparison_label(arms, cfg["comparisons"]) == label
+        assert [comparison_axes(arms, c) for c in cfg["comparisons"]] == [axes]

@@ -48,6 +48,22 @@ def _learner(d: dict | None) -> str:
     return f"{d['representation']} {d['task']}{extra}, {d['hours']:g} h{shared}"
 
 
+def comparison_label(arms: dict, comparisons: list) -> str:
+    """The comparison table's first header: a sensitivity run (no arm transfers) compares a
+    changed arm with a reference, not transfer with a baseline."""
+    if any(arms[c["transfer"]]["method"] or arms[c["transfer"]]["source"] for c in comparisons):
+        return "transfer (T) vs baseline (B)"
+    return "changed arm (T) vs reference (B)"
+
+
+def comparison_axes(arms: dict, comp: dict) -> tuple[str, ...]:
+    """The axes worth a row: "total" (source time included) only if either arm has a source,
+    else it repeats "target"."""
+    if arms[comp["transfer"]]["source"] or arms[comp["baseline"]]["source"]:
+        return ("target", "total")
+    return ("target",)
+
+
 def section(run: Path, img_dir: Path, doc_dir: Path) -> str:
     """The Markdown of one run (and its figure and curve CSV copied beside the document)."""
     cfg = yaml.safe_load((run / "config.yaml").read_text())
@@ -92,14 +108,16 @@ def section(run: Path, img_dir: Path, doc_dir: Path) -> str:
         wall_s = f"{sum(walls) / max(len(walls), 1):.0f} s"
         out.append(f"| {arm['name']} | {_learner(arm['source'])} | {col_s} | {method} | "
                    f"{_learner(arm['target'])} | {wall_s} |")
+    arms = {arm["name"]: arm for arm in cfg["arms"]}
     out += ["", f"![{name}]({rel}/{stem}.png)", "",
             f"Per-block means and CIs: [{stem}_curves.csv]({rel}/{stem}_curves.csv); "
             f"per-block tests: [{stem}_tests.csv]({rel}/{stem}_tests.csv).", "",
-            "| transfer (T) vs baseline (B) | axis | first block T / B (p; Holm p) | last block "
-            "T / B (p; Holm p) | time to threshold T / B | significant spans (Holm) |",
+            f"| {comparison_label(arms, summary['comparisons'])} | axis | first block T / B "
+            "(p; Holm p) | last block T / B (p; Holm p) | time to threshold T / B | "
+            "significant spans (Holm) |",
             "|---|---|---|---|---|---|"]
     for comp in summary["comparisons"]:
-        for axis in ("target", "total"):
+        for axis in comparison_axes(arms, comp):
             d = comp[axis]
             out.append(
                 f"| {comp['transfer']} vs {comp['baseline']} | {axis} | "
