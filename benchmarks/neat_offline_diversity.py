@@ -62,15 +62,15 @@ def run_trial(scenario_path: str, trial: int, quick: bool = False) -> dict:
     sc = load(scenario_path, quick=quick)
     arm = next(a for a in sc.arms if a.method == "value_to_policy")
     seed = T.trial_seed(sc.seed, trial)
-    src = T._train(arm.source, T.derive_seed(seed, 1))
+    src = T.train_learner(arm.source, T.derive_seed(seed, 1))
     for r in src.representations:
         r.explore = arm.collect.learning
     agents = None if arm.collect.keepers is None else [f"keeper_{k}" for k in arm.collect.keepers]
-    res = play(T._task(arm.source), src.representations, seed=T.derive_seed(seed, 3),
+    res = play(T.learner_task(arm.source), src.representations, seed=T.derive_seed(seed, 3),
                rows=arm.collect.tuples, learning=arm.collect.learning, record=True,
                record_agents=agents, noise=arm.source.noise)
     states, actions = action_examples(res.experience)
-    task = T._task(arm.target)
+    task = T.learner_task(arm.target)
     tseed = T.derive_seed(seed, 2, T.arm_key(arm.name))
     n = 1 if arm.target.shared else task.n_keepers
     fresh = make_representation("neat", task, dict(arm.target.params),

@@ -51,12 +51,14 @@ class TrialResult:
     info: dict[str, Any] = field(default_factory=dict)
 
 
-def _task(spec: LearnerSpec):
+def learner_task(spec: LearnerSpec):
+    """The TaskConfig a learner spec plays."""
     from keepaway_sim import TaskConfig
     return TaskConfig.from_name(spec.task, spec.region_size_m, spec.physics)
 
 
-def _train(spec: LearnerSpec, seed: int, representations=None, after_episode=None):
+def train_learner(spec: LearnerSpec, seed: int, representations=None, after_episode=None):
+    """Train a learner spec in this process (the runner's source and target phases)."""
     from keeper_agents.trainer import TrainConfig, train
     cfg = TrainConfig(representation=spec.representation, task=spec.task,
                       region_size_m=spec.region_size_m, physics=spec.physics,
@@ -111,10 +113,10 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
     experience = None
     if arm.source is not None and arm.source.hours == 0:
         from transfer_tools.experience.collect import FixedPolicy
-        sources = [FixedPolicy(_task(arm.source), arm.source.representation,
+        sources = [FixedPolicy(learner_task(arm.source), arm.source.representation,
                                derive_seed(seed, 1))]
     elif arm.source is not None:
-        src = _train(arm.source, derive_seed(seed, 1))
+        src = train_learner(arm.source, derive_seed(seed, 1))
         sources = src.representations
         offset = src.total_cycles / CYCLES_PER_HOUR
         phases.append(("source", src.sim_hours, src.hold_time_s, 0.0))
@@ -126,7 +128,7 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
             r.explore = c.learning
         agents = None if c.keepers is None else [f"keeper_{k}" for k in c.keepers]
         t1 = time.perf_counter()
-        res = play(_task(arm.source), sources, seed=derive_seed(seed, 3), rows=c.tuples,
+        res = play(learner_task(arm.source), sources, seed=derive_seed(seed, 3), rows=c.tuples,
                    learning=c.learning, record=True, record_agents=agents,
                    noise=arm.source.noise)
         experience = res.experience
@@ -142,7 +144,7 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
     reps = None
     if arm.method is not None:
         from transfer_tools.experiments.methods import apply
-        task = _task(tgt)
+        task = learner_task(tgt)
         n = 1 if tgt.shared else task.n_keepers
         params = dict(arm.method_params)
         t1 = time.perf_counter()
@@ -153,8 +155,8 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
         info["transfer_wall_s"] = round(time.perf_counter() - t1, 3)
     champions = None
     if scenario.champion_episodes > 0 and tgt.representation == "neat":
-        champions = ChampionCurve(_task(tgt), scenario.champion_episodes, tseed, tgt.noise)
-    out = _train(tgt, tseed, reps, champions)
+        champions = ChampionCurve(learner_task(tgt), scenario.champion_episodes, tseed, tgt.noise)
+    out = train_learner(tgt, tseed, reps, champions)
     if champions is None:
         phases.append(("target", out.sim_hours, out.hold_time_s, offset))
     else:
