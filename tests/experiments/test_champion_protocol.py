@@ -32,6 +32,29 @@ def test_champion_curve_points_and_training_untouched():
     assert all(h > 0 for h in champ.hold_time_s)
 
 
+@pytest.mark.parametrize("offline", [0, 3])
+def test_population_parallel_curve_has_a_point_for_every_generation(offline):
+    """Population-parallel training reports once per generation, after advancing: the first
+    generation's champion is evaluated too (it was dropped before), also after an offline
+    start (ORT 2b, `offline` generations)."""
+    from transfer_tools.experiments.trials import ChampionCurve
+    from keeper_agents.neat_generations import train_generations
+    from keeper_agents.representations import make_representation
+    from keepaway_sim import TaskConfig
+    task = TaskConfig()
+    rep = make_representation("neat", task, {"pop_size": 4, "episodes_per_genome": 1}, seed=7)
+    if offline:
+        rep.evolve_offline(lambda policy: 1.0, offline)
+        rep.forget_fitness()
+    start = rep.generation
+    curve = ChampionCurve(task, 2, 11, True, generation=start)
+    res = train_generations(task, [rep], 0.03, seed=5, after_generation=curve)
+    assert res.generations >= 2 and rep.generation == start + res.generations
+    assert len(curve.hours) == res.generations  # one point per completed generation
+    # at the end of each generation's last (4th) episode
+    np.testing.assert_allclose(curve.hours, res.sim_hours[3::4][:res.generations])
+
+
 def test_champion_point_is_the_generations_champion_played_greedily():
     """Replay the last point by hand: the champion after the last generation, 2 greedy episodes
     on the evaluation seed (target seed, 5, generation), here one after another on

@@ -75,11 +75,13 @@ class ChampionCurve:
     non-learning episodes on games of its own, 100 at once in the batched kernel
     (keeper_agents.neat_generations.champion_episodes, seed (target seed, 5, generation));
     the point is (training hours when the generation ended, their mean hold time). Those
-    episodes are not training time."""
+    episodes are not training time. Called after every on-line episode (turn-taking) or after
+    every generation (population-parallel, already advanced): a point whenever the generation
+    number has moved on from `generation`, the one in play when on-line training started."""
 
-    def __init__(self, task, episodes: int, seed: int, noise: bool):
+    def __init__(self, task, episodes: int, seed: int, noise: bool, generation: int = 0):
         self.task, self.episodes, self.seed, self.noise = task, int(episodes), seed, noise
-        self.generation: int | None = None
+        self.generation = int(generation)
         self.hours: list[float] = []
         self.holds: list[float] = []
         self.eval_cycles = 0
@@ -87,8 +89,6 @@ class ChampionCurve:
     def __call__(self, hours: float, reps) -> None:
         from keeper_agents.neat_generations import champion_episodes
         gen = reps[0].generation
-        if self.generation is None:
-            self.generation = gen  # generation in play when on-line training started
         if gen == self.generation:
             return
         self.generation = gen
@@ -155,7 +155,8 @@ def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
         info["transfer_wall_s"] = round(time.perf_counter() - t1, 3)
     champions = None
     if scenario.champion_episodes > 0 and tgt.representation == "neat":
-        champions = ChampionCurve(learner_task(tgt), scenario.champion_episodes, tseed, tgt.noise)
+        champions = ChampionCurve(learner_task(tgt), scenario.champion_episodes, tseed, tgt.noise,
+                                  generation=0 if reps is None else reps[0].generation)
     out = train_learner(tgt, tseed, reps, champions)
     if champions is None:
         phases.append(("target", out.sim_hours, out.hold_time_s, offset))
