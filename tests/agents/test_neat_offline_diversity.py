@@ -2,24 +2,18 @@
 copies and less for a fresh one, and a trial is reproducible from the scenario's seed."""
 
 import copy
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmark_script import load_benchmark
 
 from keeper_agents.representations import make_representation
 from keepaway_sim import TaskConfig
 
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "neat_offline_diversity.py"
-
 
 @pytest.fixture(scope="module")
 def nod():
-    spec = importlib.util.spec_from_file_location("neat_offline_diversity", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_benchmark("neat_offline_diversity")
 
 
 def states(n=200, seed=0):

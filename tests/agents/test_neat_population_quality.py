@@ -1,20 +1,13 @@
 """benchmarks/neat_population_quality.py: its checkpoints measure the generation they name, the
 champion is that generation's highest-fitness genome, and a run is reproducible from its seed."""
 
-import importlib.util
-from pathlib import Path
-
 import pytest
-
-SCRIPT = Path(__file__).resolve().parents[2] / "benchmarks" / "neat_population_quality.py"
+from benchmark_script import load_benchmark
 
 
 @pytest.fixture(scope="module")
 def npq():
-    spec = importlib.util.spec_from_file_location("neat_population_quality", SCRIPT)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+    return load_benchmark("neat_population_quality")
 
 
 def job(every_h=0.15):
