@@ -2,7 +2,8 @@
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
                                    [--ut-takers] [--int-commands] [--fastest-with-takers]
-                                   [--say-hear] [--policy hand_coded] [--no-v9] [--no-ablation]
+                                   [--say-hear] [--stamina 45] [--policy hand_coded]
+                                   [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
 Keepaway players (3v2, 20 m; real-server figures from issue 11), with the targets (mean within
@@ -139,11 +140,14 @@ class Stats:
 BASE = {"perception": KeepawayParams().perception}
 """KeepawayParams overrides of every row (main's --perception)."""
 
+SERVER: dict = {}
+"""ServerParams overrides of every row on top of the preset (main's --stamina)."""
+
 
 def measure(task: TaskConfig, policy: str, episodes: int, seed: int,
             switch: Switch | None = None) -> Stats:
     """Play ``episodes`` of ``policy`` under the task's preset with ``switch`` off."""
-    server = physics_preset(task.physics)
+    server = dataclasses.replace(physics_preset(task.physics), **SERVER)
     keepaway = KeepawayParams(**BASE)
     if switch is not None:
         server = dataclasses.replace(server, **switch.server)
@@ -262,6 +266,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--say-hear", action="store_true",
                    help="every row with KeepawayParams.ut_say_hear True (the UT players' say / "
                         "hear messages: the ball's BallInfo; needs --perception server/exact)")
+    p.add_argument("--stamina", type=float, metavar="INC",
+                   help="every row with ServerParams.stamina True and stamina_inc_max INC (the "
+                        "server's default 45; the Keepaway start script's 3500)")
     p.add_argument("--policy", choices=[r.policy for r in REAL_SERVER19],
                    help="only this row of the server19 table (with --ut-takers a frozen game "
                         "in another row cannot stall it); needs --no-ablation")
@@ -289,6 +296,12 @@ def main(argv: list[str] | None = None) -> int:
         BASE["ut_fastest_with_takers"] = True
     if args.say_hear:
         BASE["ut_say_hear"] = True
+    if args.stamina is not None:
+        if not (np.isfinite(args.stamina) and args.stamina >= 0):
+            print(f"fidelity: error: --stamina must be a finite number >= 0, got "
+                  f"{args.stamina}", file=sys.stderr)
+            return 2
+        SERVER.update(stamina=True, stamina_inc_max=args.stamina)
     t0 = time.perf_counter()
     out = []
     s19, full = server19_table(args.episodes, args.seed, args.policy)
@@ -313,6 +326,7 @@ def main(argv: list[str] | None = None) -> int:
             f"{' --int-commands' if args.int_commands else ''}"
             f"{' --fastest-with-takers' if args.fastest_with_takers else ''}"
             f"{' --say-hear' if args.say_hear else ''}"
+            f"{f' --stamina {args.stamina:g}' if args.stamina is not None else ''}"
             f"{f' --policy {args.policy}' if args.policy else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "

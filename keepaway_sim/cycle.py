@@ -19,6 +19,7 @@ from keepaway_sim.perception import (LOC_SIZE, mark_deciders, perceive, perceive
                                      perceive_reset)
 from keepaway_sim.physics import apply_commands, move_all, resolve_collisions
 from keepaway_sim.referee import referee_check, reset_world, update_control
+from keepaway_sim.stamina import recover_all, stamina_commands, update_stamina_all
 
 
 @njit(cache=True)
@@ -89,6 +90,8 @@ def reset_game(pos, vel, body, ist, noise, off, n, m, pr, wpos, wvel, wbody, wco
     """Place a new episode and update the world models (noise[off : off + the reset size of
     layout.game_noise_sizes])."""
     reset_world(pos, vel, body, ist, noise, off, n, m, pr)
+    if pr[L.STAMINA] > 0.0:  # KeepawayRef::resetField -> Stadium::recoveryPlayers
+        recover_all(wloc, n + m, pr)
     perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc,
                    noise, off + int(pr[L.RESET_SEE_NOISE_OFF]))
 
@@ -124,13 +127,25 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     see_off = off + int(pr[L.SEE_NOISE_OFF])
     perceive_late(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
                   see_off)
-    if pr[L.UT_INT_COMMANDS] > 0.0:
-        # KeepawayParams.ut_int_commands: the server executes the whole numbers sent
+    stamina = pr[L.STAMINA] > 0.0
+    if pr[L.UT_INT_COMMANDS] > 0.0 or stamina:
         sent1 = np.empty(p)
         sent2 = np.empty(p)
-        int_command_args(carg1, carg2, sent1, sent2)
-        apply_commands(pos, vel, body, acc, ctype, sent1, sent2, noise, off, p, pr,
-                       off + 2 + 3 * p + n)
+        if pr[L.UT_INT_COMMANDS] > 0.0:
+            # KeepawayParams.ut_int_commands: the server executes the whole numbers sent
+            int_command_args(carg1, carg2, sent1, sent2)
+        else:
+            sent1[:] = carg1
+            sent2[:] = carg2
+        if stamina:
+            # ServerParams.stamina: each dash limited by the stamina left, scaled by the effort
+            effort = np.empty(p)
+            stamina_commands(ctype, sent1, wloc, effort, p, pr)
+            apply_commands(pos, vel, body, acc, ctype, sent1, sent2, noise, off, p, pr,
+                           off + 2 + 3 * p + n, effort)
+        else:
+            apply_commands(pos, vel, body, acc, ctype, sent1, sent2, noise, off, p, pr,
+                           off + 2 + 3 * p + n)
     else:
         apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, p, pr,
                        off + 2 + 3 * p + n)  # = layout.kick_noise_offset(n, m)
@@ -141,6 +156,8 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
     ist[L.TOTAL_CYCLES] += 1
     referee_check(pos, ist, n, m, pr)
     update_control(pos, ist, n, m, pr)
+    if stamina:  # Stadium::step: updateStamina after the referees
+        update_stamina_all(wloc, p, pr)
     perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise,
              see_off, ctype, carg1, carg2)
     if say_hear:  # heard in the next cycle, after its sense / see updates (updateAll)

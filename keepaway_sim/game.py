@@ -17,7 +17,8 @@ from keepaway_sim import layout as L
 from keepaway_sim.cycle import packed_sizes, reset_game, step_packed, unpack_world
 from keepaway_sim.noise import BLOCK_CYCLES, NoiseStream, localisation_states, make_rng
 from keepaway_sim.params import KeepawayParams, ServerParams, pack_params, physics_preset
-from keepaway_sim.perception import LOC_RNG, set_world_models
+from keepaway_sim.perception import (LOC_CAPACITY, LOC_EFFORT, LOC_RECOVERY, LOC_RNG,
+                                     LOC_STAMINA, set_world_models)
 from keepaway_sim.referee import update_control
 from keepaway_sim.state_vars import state_vector, state_vector_into
 from keepaway_sim.task import TaskConfig
@@ -159,6 +160,16 @@ class KeepawayGame:
         wpos, wvel, wbody, wconf = self._wm[:4]
         return {"pos": wpos[player].copy(), "vel": wvel[player].copy(),
                 "body": wbody[player].copy(), "conf": wconf[player].copy()}
+
+    def stamina(self, player: int) -> dict:
+        """Player's stamina state on the server (ServerParams.stamina; zeros while it is off):
+        stamina, effort, recovery and the stamina capacity left."""
+        p = self.task.n_players
+        if not (0 <= player < p):
+            raise ValueError(f"player id must be in 0..{p - 1}, got {player!r}")
+        row = self._wloc[player]
+        return {"stamina": float(row[LOC_STAMINA]), "effort": float(row[LOC_EFFORT]),
+                "recovery": float(row[LOC_RECOVERY]), "capacity": float(row[LOC_CAPACITY])}
 
     def reward_since_decision(self, keeper: int) -> int:
         """Cycles since ``keeper``'s previous decision in this episode (0 if it has not decided).

@@ -78,7 +78,20 @@ WM_LOCALISATION = 59     # perception.py: UT particle-filter localisation from t
 UT_INT_COMMANDS = 60     # cycle.py: the UT players send whole-number command arguments
 UT_FASTEST_WITH_TAKERS = 61  # behaviour.py: takers counted in the keepers' "fastest"
 UT_SAY_HEAR = 62         # hear.py: the UT players' say / hear messages (BallInfo)
-N_PARAMS = 63
+STAMINA = 63             # stamina.py: the server's stamina, effort and recovery (ServerParams)
+STAMINA_MAX = 64
+STAMINA_INC_MAX = 65
+EXTRA_STAMINA = 66
+STAMINA_CAPACITY = 67
+RECOVER_DEC_THR = 68
+RECOVER_DEC = 69
+RECOVER_MIN = 70
+EFFORT_DEC_THR = 71
+EFFORT_DEC = 72
+EFFORT_MIN = 73
+EFFORT_INC_THR = 74
+EFFORT_INC = 75
+N_PARAMS = 76
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

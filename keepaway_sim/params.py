@@ -11,9 +11,11 @@ defaults (the server of the paper's era); ``server19`` = rcssserver 19's default
 "[17.0.0] -100.0 -> 0.0") with the kick noise and polar movement noise of ``src/player.cpp`` /
 ``src/object.cpp`` (since server 12). Everything else Keepaway touches is unchanged between them
 (sizes, decays, rands, accel limits, power rates, kickable margin, inertia moment). Stamina is
-not modelled in either: the Keepaway start script runs the server with stamina_inc_max 3500
-(tjpalmer/keepaway keepaway.py), so recovery exceeds any dash and stamina_max (4000 v9, 8000
-server 19) never binds; the keepaway referee also restores stamina at every reset.
+off in both (ServerParams.stamina False): the Keepaway start script runs the server with
+stamina_inc_max 3500 (tjpalmer/keepaway keepaway.sh), so recovery exceeds any dash and
+stamina_max never binds; the keepaway referee also restores stamina at every reset. With
+``stamina`` on, stamina.py follows the server (both presets carry their stamina constants:
+stamina_max 4000 / 8000, extra_stamina 0 / 50, stamina_capacity none / 130600).
 """
 
 from __future__ import annotations
@@ -87,9 +89,43 @@ class ServerParams:
     max_moment: float = 180.0
     """Highest turn moment (degrees)."""
     effort: float = 1.0
-    """Dash effort; stamina is effectively unlimited in Keepaway (stamina_inc_max 3500)."""
+    """Dash effort (the server's effort_init = the default player type's effort_max); with
+    ``stamina`` off every dash has this effort."""
     collisions: bool = True
     """Separate overlapping objects and damp their velocities by -0.1, as the server does."""
+    stamina: bool = False
+    """Model the server's stamina (stamina.py; rcssserver src/player.cpp Player::dash,
+    updateStamina, recoverAll): a dash costs its power (a backward one twice), limited to
+    stamina + extra_stamina; its acceleration is scaled by the player's effort, which falls
+    while stamina is at or below effort_dec_thr * stamina_max and recovers above
+    effort_inc_thr; every cycle stamina regains recovery * stamina_inc_max (within the
+    capacity); the keepaway referee restores everything at a reset. Off by default: the
+    Keepaway start script runs the server with stamina_inc_max 3500, which no dash exceeds."""
+    stamina_max: float = 4000.0
+    """Stamina at a reset and its ceiling (v9 4000; server 13+ 8000)."""
+    stamina_inc_max: float = 45.0
+    """Stamina regained per cycle at recovery 1 (server default 45; Keepaway's script 3500)."""
+    extra_stamina: float = 0.0
+    """Power a dash may use beyond the stamina left (v9 0; server 13+ 50)."""
+    stamina_capacity: float = -1.0
+    """Total stamina a player may regain (server 13+ 130600, restored at a reset); negative:
+    no limit (v9)."""
+    recover_dec_thr: float = 0.3
+    """Recovery falls while stamina <= recover_dec_thr * stamina_max."""
+    recover_dec: float = 0.002
+    """Recovery lost per such cycle."""
+    recover_min: float = 0.5
+    """Lowest recovery."""
+    effort_dec_thr: float = 0.3
+    """Effort falls while stamina <= effort_dec_thr * stamina_max."""
+    effort_dec: float = 0.005
+    """Effort lost per such cycle."""
+    effort_min: float = 0.6
+    """Lowest effort (the default player type's effort_min)."""
+    effort_inc_thr: float = 0.6
+    """Effort rises while stamina >= effort_inc_thr * stamina_max."""
+    effort_inc: float = 0.01
+    """Effort gained per such cycle, up to ``effort``."""
 
     def __post_init__(self) -> None:
         for name, choices in _CHOICES.items():
@@ -98,8 +134,13 @@ class ServerParams:
                                  f"{getattr(self, name)!r}")
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name in ("min_power", "min_moment", "min_dash_power", "collisions") or (
-                    f.name in _CHOICES):
+            if f.name in ("min_power", "min_moment", "min_dash_power", "collisions",
+                          "stamina") or f.name in _CHOICES:
+                continue
+            if f.name == "stamina_capacity":
+                if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                    raise ValueError(f"ServerParams.stamina_capacity must be a finite number "
+                                     f"(negative: no limit), got {value!r}")
                 continue
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"ServerParams.{f.name} must be a finite number >= 0, got "
@@ -336,7 +377,8 @@ def pack_params(task: TaskConfig, server: ServerParams | None = None,
 PHYSICS_PRESETS: dict[str, ServerParams] = {
     "v9": ServerParams(),
     "server19": ServerParams(ball_speed_max=3.0, player_speed_max=1.05, kick_rand=0.1,
-                             kick_noise="v12", movement_noise="polar", min_dash_power=0.0),
+                             kick_noise="v12", movement_noise="polar", min_dash_power=0.0,
+                             stamina_max=8000.0, extra_stamina=50.0, stamina_capacity=130600.0),
 }
 """Physics presets by name (module docstring): the paper's era (v9, default) and server 19."""
 

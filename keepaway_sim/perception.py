@@ -465,7 +465,13 @@ LOC_RNG = LOC_PREV + 2             # the agent's drand48 state (an int < 2**48, 
 LOC_BALL_CHG = LOC_RNG + 1         # cycle of its last see with the ball's change fields (hear.py)
 LOC_MSG = LOC_BALL_CHG + 1         # its say message of this cycle (hear.py, MSG_SIZE slots)
 MSG_SIZE = 5                       # BallInfo or not (cycleno + 1, 0: none), x, y, vx, vy
-LOC_SIZE = LOC_MSG + MSG_SIZE
+# the player's stamina state on the server (stamina.py, ServerParams.stamina; the truth, kept in
+# the player's private row beside its say message; not a belief)
+LOC_STAMINA = LOC_MSG + MSG_SIZE
+LOC_EFFORT = LOC_STAMINA + 1
+LOC_RECOVERY = LOC_STAMINA + 2
+LOC_CAPACITY = LOC_STAMINA + 3
+LOC_SIZE = LOC_STAMINA + 4
 QUANTIZE_STEP_L = 0.01             # server quantize_step_l (landmarks)
 LOC_ANG_TOL = 1.0                  # checkParticlesAgent: 0.5 deg neck + 0.5 deg flag direction
 TAN_LOC_ANG_TOL = math.tan(LOC_ANG_TOL * math.pi / 180.0)

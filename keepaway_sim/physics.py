@@ -95,14 +95,15 @@ def kick_noise(px, py, body, bx, by, bvx, bvy, power, u0, u1, pr):
 
 
 @njit(cache=True, inline="always")
-def dash_accel(body, power, pr):
+def dash_accel(body, power, pr, effort=-1.0):
     """Player acceleration of dash(power): effort * power * dash_power_rate along the body.
 
     power is clipped to [min_dash_power, max_dash_power]; a negative power accelerates backwards
-    (Player::dash: |effective power| along body + 180 degrees).
+    (Player::dash: |effective power| along body + 180 degrees). effort < 0: ServerParams.effort.
     """
     power = clamp(power, pr[L.MIN_DASH_POWER], pr[L.MAX_DASH_POWER])
-    a = pr[L.EFFORT] * power * pr[L.DASH_POWER_RATE]
+    e = pr[L.EFFORT] if effort < 0.0 else effort
+    a = e * power * pr[L.DASH_POWER_RATE]
     return a * math.cos(body), a * math.sin(body)
 
 
@@ -117,11 +118,12 @@ def turn_angle(moment_deg, vx, vy, u, pr):
 
 @njit(cache=True)
 def apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, n_players, pr,
-                   kick_off=-1):
+                   kick_off=-1, effort=None):
     """Execute one body command per player into ``acc`` (kicks push the ball, dashes the player).
 
     Turns rotate ``body`` at once; turn noise uses noise[off + 2 + 2P + i], player i's kick
-    noise noise[kick_off + 2i : kick_off + 2i + 2].
+    noise noise[kick_off + 2i : kick_off + 2i + 2]; ``effort`` (P,): each player's dash effort
+    (stamina.py), None: ServerParams.effort.
     """
     ball = n_players
     for i in range(n_players):
@@ -138,7 +140,10 @@ def apply_commands(pos, vel, body, acc, ctype, carg1, carg2, noise, off, n_playe
             acc[ball, 0] += ax
             acc[ball, 1] += ay
         elif c == CMD_DASH:
-            ax, ay = dash_accel(body[i], carg1[i], pr)
+            if effort is None:
+                ax, ay = dash_accel(body[i], carg1[i], pr)
+            else:
+                ax, ay = dash_accel(body[i], carg1[i], pr, effort[i])
             acc[i, 0] += ax
             acc[i, 1] += ay
         elif c == CMD_TURN:
