@@ -4,14 +4,15 @@
 
 docs/results.md ("Elitism 10 and 25 episodes per genome at the paper's horizons") found NEAT
 started from the rbf imitation climbing more slowly than NEAT from scratch. For trials 0.. of a
-value -> policy scenario (default: ort_value_policy_paper_el10_ep25.yaml), this repeats a
-trial's source training, recording and offline evolution exactly as the experiment runner does
-(same seeds), then compares the offline-evolved population with a fresh one built with the
-target's parameters and seed: on the recorded states, how often the median genome acts as the
-champion does (the fresh population's "champion": its first genome), how often two random
-genomes act alike, how often a genome reproduces the recorded action, neat-python's genome
-distance, and the number of species. Also printed: the source's own greedy hold time over the
-recording's episodes. One JSON object per trial goes to --out if given (never overwritten).
+value -> policy scenario (default: ort_value_policy_paper_el10_ep25.yaml), this runs a trial's
+source training, recording and offline evolution with the experiment runner's phase functions
+(transfer_tools.experiments.trials: the same seeds and calls), then compares the offline-evolved
+population with a fresh one built with the target's parameters and seed: on the recorded states,
+how often the median genome acts as the champion does (the fresh population's "champion": its
+first genome), how often two random genomes act alike, how often a genome reproduces the
+recorded action, neat-python's genome distance, and the number of species. Also printed: the
+source's own greedy hold time over the recording's episodes. One JSON object per trial goes to
+--out if given (never overwritten).
 """
 
 from __future__ import annotations
@@ -51,37 +52,26 @@ def population_likeness(rep, states: np.ndarray, actions: np.ndarray, pairs: int
 
 
 def run_trial(scenario_path: str, trial: int, quick: bool = False) -> dict:
-    """One trial's source, recording and offline evolution (the runner's seeds), measured."""
+    """One trial's source, recording and offline evolution (the runner's phases), measured."""
     from keeper_agents.representations import make_representation
-    from keeper_agents.trainer import keeper_seeds
-    from transfer_tools.experience.collect import play
     from transfer_tools.experiments import trials as T
     from transfer_tools.experiments.config import load
-    from transfer_tools.experiments.methods import apply
     from transfer_tools.methods.value_to_policy import action_examples
     sc = load(scenario_path, quick=quick)
     arm = next(a for a in sc.arms if a.method == "value_to_policy")
     seed = T.trial_seed(sc.seed, trial)
-    src = T.train_learner(arm.source, T.derive_seed(seed, 1))
-    for r in src.representations:
-        r.explore = arm.collect.learning
-    agents = None if arm.collect.keepers is None else [f"keeper_{k}" for k in arm.collect.keepers]
-    res = play(T.learner_task(arm.source), src.representations, seed=T.derive_seed(seed, 3),
-               rows=arm.collect.tuples, learning=arm.collect.learning, record=True,
-               record_agents=agents, noise=arm.source.noise)
-    states, actions = action_examples(res.experience)
-    task = T.learner_task(arm.target)
-    tseed = T.derive_seed(seed, 2, T.arm_key(arm.name))
-    n = 1 if arm.target.shared else task.n_keepers
-    fresh = make_representation("neat", task, dict(arm.target.params),
-                                seed=keeper_seeds(tseed, n)[0])
-    out = apply(arm.method, dict(arm.method_params), src.representations, res.experience,
-                "neat", task, dict(arm.target.params), keeper_seeds(tseed, n))
-    return {"scenario": sc.name, "trial": trial, "source_greedy_hold_s": float(np.mean(
-                res.hold_time_s)), "source_episodes": int(len(res.hold_time_s)),
+    sources, _ = T.train_source(arm, seed)
+    experience, collect = T.record_tuples(arm, sources, seed)
+    states, actions = action_examples(experience)
+    fresh = make_representation("neat", T.learner_task(arm.target), dict(arm.target.params),
+                                seed=T.target_keeper_seeds(arm, seed)[0])
+    offline, _ = T.transfer_to_target(arm, sources, experience, seed)
+    return {"scenario": sc.name, "trial": trial,
+            "source_greedy_hold_s": float(np.mean(collect.holds)),
+            "source_episodes": int(len(collect.holds)),
             "recorded_hold_share": float(np.mean(actions == 0)),
             "fresh": population_likeness(fresh, states, actions),
-            "offline": population_likeness(out.representations[0], states, actions)}
+            "offline": population_likeness(offline[0], states, actions)}
 
 
 def main(argv: list[str] | None = None) -> int:

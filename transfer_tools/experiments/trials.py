@@ -1,5 +1,8 @@
 """One trial of one arm: [train source -> record tuples -> transfer ->] learn the target on-line.
 
+Each phase is a function (train_source, record_tuples, transfer_to_target, train_target), so a
+benchmark can repeat a trial's phases; run_trial composes them.
+
 Everything derives from the trial seed: the source game and keepers use (seed, 1), the
 collection game (seed, 3), the target game and keepers (seed, 2, arm), the champion evaluation
 of generation g (target seed, 5, g), so arms sharing a source spec train the same source in a
@@ -99,80 +102,132 @@ class ChampionCurve:
         self.holds.append(float(holds.mean()))
 
 
-def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
-    """Run one arm of one trial in this process (deterministic given the scenario seed)."""
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
+@dataclass
+class Phase:
+    """One phase's episodes (hours into the phase, hold times in s), the simulated hours it
+    took (the next phase starts that much later) and what it did."""
+
+    name: str
+    hours: np.ndarray
+    holds: np.ndarray
+    sim_hours: float
+    info: dict[str, Any]
+
+
+def target_seed(arm: ArmSpec, seed: int) -> int:
+    """The target's seed in trial seed `seed`: (seed, 2, arm), so arms differ."""
+    return derive_seed(seed, 2, arm_key(arm.name))
+
+
+def target_keeper_seeds(arm: ArmSpec, seed: int) -> list[int]:
+    """The seeds of the target's keepers (one when they share a representation)."""
     from keeper_agents.trainer import keeper_seeds
-    arm: ArmSpec = next(a for a in scenario.arms if a.name == arm_name)
-    seed = trial_seed(scenario.seed, trial)
-    phases: list[tuple[str, np.ndarray, np.ndarray, float]] = []  # name, hours, holds, start
-    info: dict[str, Any] = {}
-    t0 = time.perf_counter()
-    offset = 0.0
-    sources = None
-    experience = None
-    if arm.source is not None and arm.source.hours == 0:
+    n = 1 if arm.target.shared else learner_task(arm.target).n_keepers
+    return keeper_seeds(target_seed(arm, seed), n)
+
+
+def train_source(arm: ArmSpec, seed: int) -> tuple[list | None, Phase | None]:
+    """The arm's source keepers on seed (seed, 1): trained (with its phase), a fixed policy
+    (hours 0, no phase), or none."""
+    if arm.source is None:
+        return None, None
+    if arm.source.hours == 0:
         from transfer_tools.experience.collect import FixedPolicy
-        sources = [FixedPolicy(learner_task(arm.source), arm.source.representation,
-                               derive_seed(seed, 1))]
-    elif arm.source is not None:
-        src = train_learner(arm.source, derive_seed(seed, 1))
-        sources = src.representations
-        offset = src.total_cycles / CYCLES_PER_HOUR
-        phases.append(("source", src.sim_hours, src.hold_time_s, 0.0))
-        info["source_wall_s"] = round(src.wall_s, 3)
-    if arm.collect is not None:
-        from transfer_tools.experience.collect import play
-        c = arm.collect
-        for r in sources:
-            r.explore = c.learning
-        agents = None if c.keepers is None else [f"keeper_{k}" for k in c.keepers]
-        t1 = time.perf_counter()
-        res = play(learner_task(arm.source), sources, seed=derive_seed(seed, 3), rows=c.tuples,
-                   learning=c.learning, record=True, record_agents=agents,
-                   noise=arm.source.noise)
-        experience = res.experience
-        hours = np.cumsum(np.round(res.hold_time_s * 10.0)) / CYCLES_PER_HOUR
-        phases.append(("collect", hours, res.hold_time_s, offset))
-        collect_h = res.total_cycles / CYCLES_PER_HOUR
-        info.update(collect_hours=collect_h, tuples=int(len(experience)),
-                    decisions=int(experience.decisions.sum()),
-                    collect_wall_s=round(time.perf_counter() - t1, 3))
-        offset += collect_h
+        return [FixedPolicy(learner_task(arm.source), arm.source.representation,
+                            derive_seed(seed, 1))], None
+    src = train_learner(arm.source, derive_seed(seed, 1))
+    return src.representations, Phase("source", src.sim_hours, src.hold_time_s,
+                                      src.total_cycles / CYCLES_PER_HOUR,
+                                      {"source_wall_s": round(src.wall_s, 3)})
+
+
+def record_tuples(arm: ArmSpec, sources: list, seed: int) -> tuple[Any, Phase]:
+    """The arm's recording from the source keepers on seed (seed, 3): (experience, phase)."""
+    from transfer_tools.experience.collect import play
+    c = arm.collect
+    for r in sources:
+        r.explore = c.learning
+    agents = None if c.keepers is None else [f"keeper_{k}" for k in c.keepers]
+    t1 = time.perf_counter()
+    res = play(learner_task(arm.source), sources, seed=derive_seed(seed, 3), rows=c.tuples,
+               learning=c.learning, record=True, record_agents=agents, noise=arm.source.noise)
+    experience = res.experience
+    hours = np.cumsum(np.round(res.hold_time_s * 10.0)) / CYCLES_PER_HOUR
+    collect_h = res.total_cycles / CYCLES_PER_HOUR
+    info = dict(collect_hours=collect_h, tuples=int(len(experience)),
+                decisions=int(experience.decisions.sum()),
+                collect_wall_s=round(time.perf_counter() - t1, 3))
+    return experience, Phase("collect", hours, res.hold_time_s, collect_h, info)
+
+
+def transfer_to_target(arm: ArmSpec, sources: list | None, experience,
+                     seed: int) -> tuple[list, dict[str, Any]]:
+    """The arm's transfer method from the source keepers (or their tuples) into fresh target
+    keepers (seeds: target_keeper_seeds): (the keepers' representations, info)."""
+    from transfer_tools.experiments.methods import apply
     tgt = arm.target
-    tseed = derive_seed(seed, 2, arm_key(arm.name))
-    reps = None
-    if arm.method is not None:
-        from transfer_tools.experiments.methods import apply
-        task = learner_task(tgt)
-        n = 1 if tgt.shared else task.n_keepers
-        params = dict(arm.method_params)
-        t1 = time.perf_counter()
-        result = apply(arm.method, params, sources, experience, tgt.representation, task,
-                       dict(tgt.params), keeper_seeds(tseed, n))
-        reps = result.representations
-        info.update({f"transfer_{k}": v for k, v in result.info.items()})
-        info["transfer_wall_s"] = round(time.perf_counter() - t1, 3)
+    t1 = time.perf_counter()
+    result = apply(arm.method, dict(arm.method_params), sources, experience, tgt.representation,
+                   learner_task(tgt), dict(tgt.params), target_keeper_seeds(arm, seed))
+    info = {f"transfer_{k}": v for k, v in result.info.items()}
+    info["transfer_wall_s"] = round(time.perf_counter() - t1, 3)
+    return result.representations, info
+
+
+def train_target(scenario: Scenario, arm: ArmSpec, seed: int, reps=None) -> Phase:
+    """The target's on-line learning from `reps` (None: from scratch); its curve is the
+    champions' when the scenario evaluates NEAT champions, else the on-line episodes."""
+    tgt = arm.target
+    tseed = target_seed(arm, seed)
     champions = None
     if scenario.champion_episodes > 0 and tgt.representation == "neat":
         champions = ChampionCurve(learner_task(tgt), scenario.champion_episodes, tseed, tgt.noise,
                                   generation=0 if reps is None else reps[0].generation)
     out = train_learner(tgt, tseed, reps, champions)
+    sim_hours = out.total_cycles / CYCLES_PER_HOUR
     if champions is None:
-        phases.append(("target", out.sim_hours, out.hold_time_s, offset))
-    else:
-        phases.append(("target", np.array(champions.hours), np.array(champions.holds), offset))
-        info.update(curve="champion", champion_episodes=scenario.champion_episodes,
-                    generations=len(champions.hours), online_episodes=int(len(out.sim_hours)),
-                    online_mean_hold_s=round(float(np.mean(out.hold_time_s)), 4)
-                    if len(out.hold_time_s) else None,
-                    champion_eval_hours=round(champions.eval_cycles / CYCLES_PER_HOUR, 4))
-    info["target_wall_s"] = round(out.wall_s, 3)
-    info["wall_s"] = round(time.perf_counter() - t0, 3)
-    names = [p for p, h, _, _ in phases for _ in range(len(h))]
+        return Phase("target", out.sim_hours, out.hold_time_s, sim_hours,
+                     {"target_wall_s": round(out.wall_s, 3)})
+    info = dict(curve="champion", champion_episodes=scenario.champion_episodes,
+                generations=len(champions.hours), online_episodes=int(len(out.sim_hours)),
+                online_mean_hold_s=round(float(np.mean(out.hold_time_s)), 4)
+                if len(out.hold_time_s) else None,
+                champion_eval_hours=round(champions.eval_cycles / CYCLES_PER_HOUR, 4),
+                target_wall_s=round(out.wall_s, 3))
+    return Phase("target", np.array(champions.hours), np.array(champions.holds), sim_hours, info)
+
+
+def trial_result(arm: ArmSpec, trial: int, seed: int, phases: list[Phase],
+                 info: dict[str, Any]) -> TrialResult:
+    """The phases' episodes in order, each phase starting when the one before it ended."""
+    starts = [0.0]
+    for p in phases[:-1]:
+        starts.append(starts[-1] + p.sim_hours)
     return TrialResult(
-        arm=arm.name, trial=trial, seed=seed, phase=names,
-        phase_hours=np.concatenate([h for _, h, _, _ in phases]),
-        total_hours=np.concatenate([h + start for _, h, _, start in phases]),
-        hold_time_s=np.concatenate([y for _, _, y, _ in phases]),
-        offset_hours=offset, info=info)
+        arm=arm.name, trial=trial, seed=seed, phase=[p.name for p in phases for _ in p.hours],
+        phase_hours=np.concatenate([p.hours for p in phases]),
+        total_hours=np.concatenate([p.hours + s for p, s in zip(phases, starts)]),
+        hold_time_s=np.concatenate([p.holds for p in phases]),
+        offset_hours=starts[-1], info=info)
+
+
+def run_trial(scenario: Scenario, arm_name: str, trial: int) -> TrialResult:
+    """Run one arm of one trial in this process (deterministic given the scenario seed)."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    arm: ArmSpec = next(a for a in scenario.arms if a.name == arm_name)
+    seed = trial_seed(scenario.seed, trial)
+    t0 = time.perf_counter()
+    sources, source = train_source(arm, seed)
+    phases = [] if source is None else [source]
+    experience = reps = None
+    if arm.collect is not None:
+        experience, collect = record_tuples(arm, sources, seed)
+        phases.append(collect)
+    info: dict[str, Any] = {k: v for p in phases for k, v in p.info.items()}
+    if arm.method is not None:
+        reps, transfer_info = transfer_to_target(arm, sources, experience, seed)
+        info.update(transfer_info)
+    phases.append(train_target(scenario, arm, seed, reps))
+    info.update(phases[-1].info)
+    info["wall_s"] = round(time.perf_counter() - t0, 3)
+    return trial_result(arm, trial, seed, phases, info)
