@@ -101,6 +101,25 @@ def test_the_paper_scale_scenario_with_elitism_10_differs_only_in_neats_settings
         assert ours[key] == theirs[key], key
 
 
+def test_the_paper_scale_policy_value_scenario_has_a_700_h_neat_source():
+    """ort_policy_value with the NEAT source evolved for the paper's 700 h (elitism 10, 25
+    episodes per genome, population-parallel); the recording, method, target, baseline and
+    claims as ort_policy_value."""
+    ours = to_dict(load(str(SCENARIO_DIR / "paper_scale" / "ort_policy_value_paper.yaml")))
+    theirs = to_dict(load("ort_policy_value"))
+    (a, a_base), (b, b_base) = ours["arms"], theirs["arms"]
+    src = a.pop("source")
+    assert (src["representation"], src["hours"], src["population_parallel"], src["shared"]) \
+        == ("neat", 700.0, True, True)
+    assert (src["params"]["episodes_per_genome"], src["params"]["elitism"]) == (25, 10)
+    b.pop("source")
+    assert {k: v for k, v in a.items() if k != "name"} \
+        == {k: v for k, v in b.items() if k != "name"}
+    assert a_base == b_base  # the same rbf arm (name and seed): its games are ort_policy_value's
+    for key in ("trials", "block_hours", "threshold_s", "claims"):
+        assert ours[key] == theirs[key], key
+
+
 def mutate(path: list, value):
     data = base()
     node = data
