@@ -1,12 +1,9 @@
 """Fixtures for the node tests: OS processes that every test ends, and an rclpy node in-process."""
 from __future__ import annotations
 
-import os
-import threading
-
 import pytest
 
-from node_procs import Processes
+from node_procs import Processes, spun_node
 
 @pytest.fixture
 def procs(tmp_path):
@@ -27,19 +24,7 @@ def policy_keepers(tmp_path_factory):
 @pytest.fixture
 def ros_node():
     """An rclpy node in the test process, spun by a background executor thread."""
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    context = rclpy.Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node(f"keepaway_test_{os.getpid()}", context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
-    yield node
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=context)
-    thread.join(5)
+    with spun_node("keepaway_test") as node:
+        yield node
 
 

@@ -4,9 +4,12 @@ Children inherit this session's ROS_DOMAIN_ID and localhost discovery (tests/con
 """
 from __future__ import annotations
 
+import contextlib
+import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -87,6 +90,27 @@ class Processes:
             if proc.stdout is not None:
                 proc.stdout.close()
 
+
+
+@contextlib.contextmanager
+def spun_node(prefix: str):
+    """An rclpy node in this process (own context), spun by a background executor thread."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node(f"{prefix}_{os.getpid()}", context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    try:
+        yield node
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+        thread.join(5)
 
 def call(client, request, timeout_s: float = 60.0):
     """Call a service from the test's node (its executor spins elsewhere) and wait for the answer."""
