@@ -1,0 +1,48 @@
+"""benchmarks/policy_value_fit.py: its agreement measure reads what the Q values say, and a
+trial is reproducible and records what the experiment runner's trial records."""
+
+import numpy as np
+import pytest
+from benchmark_script import load_benchmark
+
+
+@pytest.fixture(scope="module")
+def pvf():
+    return load_benchmark("policy_value_fit")
+
+
+class TableQ:
+    """A stand-in value learner: Q(s) is row s[0] of a table."""
+
+    def __init__(self, table):
+        self.table = np.asarray(table, dtype=float)
+
+    def q_values(self, state):
+        return self.table[int(state[0])]
+
+
+def test_agreement_and_margins_follow_the_q_values(pvf):
+    rep = TableQ([[3.0, 1.0, 2.0], [0.0, 5.0, 4.5], [1.0, 1.0, 7.0]])
+    states = np.array([[0.0], [1.0], [2.0], [0.0]])
+    m = pvf.fit_agreement(rep, states, np.array([0, 2, 2, 1]))
+    assert m["greedy_is_recorded"] == 0.5  # states 0 and 2 agree; 1 and the second 0 do not
+    assert m["median_margin"] == pytest.approx(np.median([1.0, -0.5, 6.0, -2.0]))
+    assert m["median_q_recorded"] == pytest.approx(np.median([3.0, 4.5, 7.0, 1.0]))
+    with pytest.raises(ValueError, match="not all finite"):
+        pvf.fit_agreement(TableQ([[np.nan, 1.0, 0.0]]), states[:1], np.array([0]))
+
+
+def test_a_quick_trial_is_reproducible_and_the_runners(pvf):
+    from transfer_tools.experiments.config import load
+    from transfer_tools.experiments.trials import run_trial
+    a = pvf.run_trial(str(pvf.DEFAULT), 0, episodes=5, quick=True)
+    assert a == pvf.run_trial(str(pvf.DEFAULT), 0, episodes=5, quick=True)
+    sc = load(str(pvf.DEFAULT), quick=True)
+    arm = next(x for x in sc.arms if x.method == "policy_to_value")
+    runner = run_trial(sc, arm.name, 0)
+    recorded = runner.hold_time_s[np.array(runner.phase) == "collect"]
+    assert a["source_episodes"] == len(recorded) > 0
+    assert a["source_greedy_hold_s"] == float(np.mean(recorded))
+    assert a["fit_train_rmse"] == runner.info["transfer_train_rmse"]
+    assert 0.0 <= a["fit"]["greedy_is_recorded"] <= 1.0 and 0.0 <= a["recorded_hold_share"] <= 1.0
+    assert a["target_greedy_hold_s"] > 0 and a["return_mean"] > 0 and a["decisions"] > 0
