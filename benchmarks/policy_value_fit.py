@@ -13,6 +13,9 @@ episode's end, in the keepers' reward units); the fit's RMSE; on the recorded de
 how often the target's greedy action is the recorded one and its Q gap between that action and
 the best other; and the target's own greedy hold time over --episodes episodes (no learning,
 games of their own seed). One JSON object per trial goes to --out if given (never overwritten).
+`--synthetic` instead fits the same targets built from returns that do not depend on the state
+(exponential, a given share of "hold" recorded) and prints how often the fit's greedy action
+is "hold": what the fit alone does to the 10 % gap the factor 0.9 leaves.
 """
 
 from __future__ import annotations
@@ -46,6 +49,28 @@ def fit_agreement(rep, states: np.ndarray, actions: np.ndarray) -> dict:
     return {"greedy_is_recorded": float(np.mean(greedy == actions)),
             "median_margin": float(np.median(margin)),
             "median_q_recorded": float(np.median(chosen))}
+
+
+def synthetic_fit(mean_return: float, n: int = 9600, hold_share: float = 0.78,
+                  passes: int = 3, factor: float = 0.9, seed: int = 0) -> dict:
+    """Fit an rbf to 2c targets of state-independent exponential returns; greedy shares."""
+    from keeper_agents.representations import make_representation
+    from keepaway_sim import TaskConfig
+    from transfer_tools.methods.value_fit import examples_from_q
+    task = TaskConfig()
+    rng = np.random.default_rng(seed)
+    states = np.column_stack([rng.uniform(0.0, 15.0, (n, task.n_state_vars - 2)),
+                              rng.uniform(0.0, 90.0, (n, 2))])  # distances (m), angles (deg)
+    actions = np.where(rng.random(n) < hold_share, 0, rng.integers(1, task.n_actions, n))
+    returns = rng.exponential(mean_return, n)
+    q = np.repeat(factor * returns[:, None], task.n_actions, axis=1)
+    q[np.arange(n), actions] = returns
+    ex = examples_from_q(states, actions, q, np.arange(n))
+    rep = make_representation("rbf", task, {}, seed=seed)
+    rep.train_toward(ex.states, ex.actions, ex.targets, passes=passes)
+    greedy = np.array([rep.q_values(s) for s in states]).argmax(axis=1)
+    return {"mean_return": mean_return, "greedy_hold_share": float(np.mean(greedy == 0)),
+            "greedy_is_recorded": float(np.mean(greedy == actions)), "hold_share": hold_share}
 
 
 def run_trial(scenario_path: str, trial: int, episodes: int, quick: bool = False) -> dict:
@@ -85,6 +110,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--episodes", type=int, default=200, help="greedy episodes of the target")
     p.add_argument("--quick", action="store_true", help="the scenario's small variant")
     p.add_argument("--out", help="JSON-lines file for the rows (must not exist)")
+    p.add_argument("--synthetic", action="store_true",
+                   help="fit state-independent returns (3 seeds, 3 and 30 passes) instead")
     args = p.parse_args(argv)
     for name in ("trials", "episodes"):
         if getattr(args, name) < 1:
@@ -95,6 +122,14 @@ def main(argv: list[str] | None = None) -> int:
         p.error(f"--out: {args.out} exists (not overwritten)")
     print(f"{platform.machine()}, Python {platform.python_version()}, "
           f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}", flush=True)
+    if args.synthetic:  # the fit is linear in its targets: the mean return only scales Q
+        for passes in (3, 30):
+            for seed in range(3):
+                r = synthetic_fit(157.0, passes=passes, seed=seed)
+                print(f"passes {passes}, seed {seed}: {r['hold_share']:.0%} hold recorded, "
+                      f"greedy hold on {r['greedy_hold_share']:.1%}, greedy = recorded on "
+                      f"{r['greedy_is_recorded']:.1%} of the states", flush=True)
+        return 0
     print("| trial | source greedy hold (s) | decisions | recorded hold share | return mean / sd "
           "| fit RMSE | greedy = recorded | median margin | target greedy hold (s) |")
     print("|---|---|---|---|---|---|---|---|---|")

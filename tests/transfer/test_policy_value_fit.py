@@ -46,3 +46,14 @@ def test_a_quick_trial_is_reproducible_and_the_runners(pvf):
     assert a["fit_train_rmse"] == runner.info["transfer_train_rmse"]
     assert 0.0 <= a["fit"]["greedy_is_recorded"] <= 1.0 and 0.0 <= a["recorded_hold_share"] <= 1.0
     assert a["target_greedy_hold_s"] > 0 and a["return_mean"] > 0 and a["decisions"] > 0
+
+
+def test_the_synthetic_fit_is_reproducible_and_scale_free(pvf):
+    """Same seed, same shares; the fit is linear in its targets, so the mean return does not
+    change which action is greedy."""
+    a = pvf.synthetic_fit(45.0, n=600, passes=1, seed=3)
+    assert a == pvf.synthetic_fit(45.0, n=600, passes=1, seed=3)
+    b = pvf.synthetic_fit(157.0, n=600, passes=1, seed=3)
+    assert (a["greedy_hold_share"], a["greedy_is_recorded"]) \
+        == (b["greedy_hold_share"], b["greedy_is_recorded"])
+    assert 0.0 <= a["greedy_hold_share"] <= 1.0 and a["hold_share"] == 0.78
