@@ -5,7 +5,7 @@ import copy
 
 import numpy as np
 import pytest
-from benchmark_script import load_benchmark
+from benchmark_script import load_benchmark, runner_trial
 
 from keeper_agents.representations import make_representation
 from keepaway_sim import TaskConfig
@@ -38,14 +38,9 @@ def test_copies_are_alike_and_a_fresh_population_is_not(nod):
 def test_a_quick_trial_is_reproducible_and_the_runners(nod):
     """The same row twice; its recording is the experiment runner's (same source and
     collection seeds: the same episodes); the measures in range."""
-    from transfer_tools.experiments.config import load
-    from transfer_tools.experiments.trials import run_trial
     a = nod.run_trial(str(nod.DEFAULT), 0, quick=True)
     assert a == nod.run_trial(str(nod.DEFAULT), 0, quick=True)
-    sc = load(str(nod.DEFAULT), quick=True)
-    arm = next(x for x in sc.arms if x.method == "value_to_policy")
-    runner = run_trial(sc, arm.name, 0)
-    recorded = runner.hold_time_s[np.array(runner.phase) == "collect"]
+    _, recorded = runner_trial(str(nod.DEFAULT), "value_to_policy")
     assert a["source_episodes"] == len(recorded) > 0
     assert a["source_greedy_hold_s"] == float(np.mean(recorded))
     assert a["source_greedy_hold_s"] > 0 and 0.0 <= a["recorded_hold_share"] <= 1.0

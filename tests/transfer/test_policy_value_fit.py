@@ -3,7 +3,7 @@ trial is reproducible and records what the experiment runner's trial records."""
 
 import numpy as np
 import pytest
-from benchmark_script import load_benchmark
+from benchmark_script import load_benchmark, runner_trial
 
 
 @pytest.fixture(scope="module")
@@ -33,14 +33,9 @@ def test_agreement_and_margins_follow_the_q_values(pvf):
 
 
 def test_a_quick_trial_is_reproducible_and_the_runners(pvf):
-    from transfer_tools.experiments.config import load
-    from transfer_tools.experiments.trials import run_trial
     a = pvf.run_trial(str(pvf.DEFAULT), 0, episodes=5, quick=True)
     assert a == pvf.run_trial(str(pvf.DEFAULT), 0, episodes=5, quick=True)
-    sc = load(str(pvf.DEFAULT), quick=True)
-    arm = next(x for x in sc.arms if x.method == "policy_to_value")
-    runner = run_trial(sc, arm.name, 0)
-    recorded = runner.hold_time_s[np.array(runner.phase) == "collect"]
+    runner, recorded = runner_trial(str(pvf.DEFAULT), "policy_to_value")
     assert a["source_episodes"] == len(recorded) > 0
     assert a["source_greedy_hold_s"] == float(np.mean(recorded))
     assert a["fit_train_rmse"] == runner.info["transfer_train_rmse"]
