@@ -20,9 +20,8 @@ import numpy as np
 from keepaway_sim import KeepawayGame, TaskConfig
 from keepaway_sim.clock import CYCLES_PER_HOUR
 from keepaway_sim.params import DEFAULT_PHYSICS, PHYSICS_PRESETS
-from keepaway_sim.ros.node_params import (
-    ConfigError, Rule, config_from_flags, declare_config, explicit_flags, fail,
-)
+from keepaway_sim.ros.node_params import Rule, config_from_flags, explicit_flags
+from keepaway_sim.ros.node_start import parse_node_flags, start_node
 
 
 @dataclass(frozen=True)
@@ -298,28 +297,13 @@ class SimulatorNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: parse, run the game until its stop condition or a signal, print a summary."""
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
-    # while this node starts must end it too (its orphan would not know who started it)
-    end_with_ros2_parent()
-    flags = parse_flags(argv)
+    flags = parse_node_flags(argv, parse_flags)
     import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
 
     from keepaway_sim.ros.sim_loop import NotConnected, SimLoop
 
-    from keepaway_sim.ros.topics import use_fast_dds_profile
-
-    use_fast_dds_profile()
-    rclpy.init(args=sys.argv if argv is None else ["simulator", *argv],
-               signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        node, params = declare_config(Node, lambda _cfg: NODE, SimConfig, RULES, flags,
-                                      check_config)
-    except ConfigError as e:
-        rclpy.try_shutdown()
-        fail("simulator", e)
+    node, params, _ = start_node("simulator", argv, flags, SimConfig, RULES, lambda _cfg: NODE,
+                                 check_config)
     cfg = params.config
     sim = SimulatorNode(node, params)
     loop = SimLoop(sim)

@@ -22,9 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from keepaway_sim.ros.node_params import (
-    ConfigError, Rule, config_from_flags, declare_config, explicit_flags, fail,
-)
+from keepaway_sim.ros.node_params import Rule, config_from_flags, explicit_flags, fail
+from keepaway_sim.ros.node_start import parse_node_flags, start_node
 from keeper_agents.ros.patience import Patience
 
 
@@ -523,33 +522,18 @@ class KeeperNode:
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the keeper until SIGINT/SIGTERM (or the simulator is gone longer than
     --simulator-timeout: exit 1), then save its checkpoint; shutdown is bounded."""
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
-    # while this node starts must end it too (its orphan would not know who started it)
-    end_with_ros2_parent()
-    flags = parse_flags(argv)
+    flags = parse_node_flags(argv, parse_flags)
     import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
 
-    from keepaway_sim.ros.topics import use_fast_dds_profile
     from keepaway_sim.ros.wait_loop import WaitLoop
 
-    use_fast_dds_profile()
-    ros_argv = sys.argv if argv is None else ["keeper", *argv]
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        node, params = declare_config(Node, lambda c: c.agent, KeeperConfig, RULES, flags,
-                                      check_config, argv=ros_argv)
-        try:
-            check_checkpoint_out(params.config)
-            parts = build_actor_parts(params.config)
-        except (ValueError, OSError) as e:
-            node.destroy_node()
-            raise ConfigError(str(e).splitlines()[0]) from None
-    except ConfigError as e:
-        rclpy.try_shutdown()
-        fail("keeper", e)
+    def parts_of(cfg: KeeperConfig):
+        check_checkpoint_out(cfg)
+        return build_actor_parts(cfg)
+
+    node, params, parts = start_node("keeper", argv, flags, KeeperConfig, RULES,
+                                     lambda c: c.agent, check_config,
+                                     name_from_params_file=True, then=parts_of)
     cfg = params.config
     warm_up(cfg, parts[0], parts[3])
     keeper = KeeperNode(node, params, parts)

@@ -25,9 +25,8 @@ from typing import Any
 
 from keepaway_sim.cli.args import SEED, Parser, add_force, number
 from keepaway_sim.outputs import check_output_file
-from keepaway_sim.ros.node_params import (
-    STRS, ConfigError, Rule, declare_config, explicit_flags, fail,
-)
+from keepaway_sim.ros.node_params import STRS, Rule, explicit_flags
+from keepaway_sim.ros.node_start import parse_node_flags, start_node
 from transfer_tools.methods.offline_run import TransferSpec
 from transfer_tools.ros.replay_node import END_TOPIC, strip_ros_args
 
@@ -314,32 +313,19 @@ class OfflineKeeperNode:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: collect until the end, train, write the checkpoint; 1 if training failed."""
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
-    # while this node starts must end it too (its orphan would not know who started it)
-    end_with_ros2_parent()
-    flags, force = parse_flags(argv)
+    flags, force = parse_node_flags(argv, parse_flags)
 
     def say(text: str) -> None:
         print(f"offline_keeper: {text}", file=sys.stderr if text.startswith(("warning", "error"))
               else sys.stdout, flush=True)
 
     import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
 
-    from keepaway_sim.ros.topics import use_fast_dds_profile
     from keepaway_sim.ros.wait_loop import WaitLoop
 
-    use_fast_dds_profile()
-    ros_argv = sys.argv if argv is None else ["offline_keeper", *argv]
-    rclpy.init(args=ros_argv, signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        node, params = declare_config(Node, node_name, OfflineConfig, RULES, flags,
-                                      lambda c: check_run(c, force), KINDS, argv=ros_argv)
-    except ConfigError as e:
-        rclpy.try_shutdown()
-        fail("offline_keeper", e)
+    node, params, _ = start_node("offline_keeper", argv, flags, OfflineConfig, RULES, node_name,
+                                 lambda c: check_run(c, force), kinds=KINDS,
+                                 name_from_params_file=True)
     cfg = params.config
     keeper = OfflineKeeperNode(node, params, say)
     loop = WaitLoop(keeper.node, [*keeper.subs, keeper.end_sub])

@@ -26,9 +26,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from keepaway_sim.ros.node_params import (
-    ConfigError, Rule, config_from_flags, declare_config, explicit_flags, fail,
-)
+from keepaway_sim.ros.node_params import Rule, config_from_flags, explicit_flags
+from keepaway_sim.ros.node_start import parse_node_flags, start_node
 
 
 @dataclass(frozen=True)
@@ -311,28 +310,15 @@ def default_output() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: record until SIGINT/SIGTERM, then close the bag and list what it holds."""
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
-    # while this node starts must end it too (its orphan would not know who started it)
-    end_with_ros2_parent()
-    flags = parse_flags(argv)
+    flags = parse_node_flags(argv, parse_flags)
     import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
 
-    from keepaway_sim.ros.topics import use_fast_dds_profile
     from keepaway_sim.ros.wait_loop import WaitLoop
     from transfer_tools.bag import BagError, BagWriter, WriterParams
 
-    use_fast_dds_profile()
-    rclpy.init(args=sys.argv if argv is None else ["recorder", *argv],
-               signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        node, params = declare_config(Node, lambda _cfg: NODE, RecorderConfig, RULES, flags,
-                                      check_config, defaults={"output": default_output()})
-    except ConfigError as e:
-        rclpy.try_shutdown()
-        fail("recorder", e)
+    node, params, _ = start_node("recorder", argv, flags, RecorderConfig, RULES,
+                                 lambda _cfg: NODE, check_config,
+                                 defaults={"output": default_output()})
     cfg = params.config
     path = Path(cfg.output or default_output())
     if hasattr(signal, "SIGXFSZ"):  # a file-size limit: an error from write(), not a kill

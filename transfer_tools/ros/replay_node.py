@@ -16,7 +16,8 @@ import sys
 import time
 from dataclasses import dataclass
 
-from keepaway_sim.ros.node_params import ConfigError, Rule, declare_config, explicit_flags, fail
+from keepaway_sim.ros.node_params import Rule, explicit_flags
+from keepaway_sim.ros.node_start import parse_node_flags, start_node
 
 NODE = "keepaway_replay"
 END_TOPIC = f"/{NODE}/end"
@@ -330,11 +331,7 @@ def rclpy_seconds(seconds: float):
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point: replay the bag; 0 at its end, 1 for a bad bag, 130 if interrupted."""
-    from keepaway_sim.ros.processes import end_with_ros2_parent
-    # first of all: real `ros2 run`/`ros2 launch` forward no SIGTERM, and one that dies
-    # while this node starts must end it too (its orphan would not know who started it)
-    end_with_ros2_parent()
-    flags = parse_flags(argv)
+    flags = parse_node_flags(argv, parse_flags)
 
     def say(text: str) -> None:
         print(f"replay: {text}", file=sys.stderr if text.startswith(("warning", "error"))
@@ -359,21 +356,11 @@ def main(argv: list[str] | None = None) -> int:
         if plan is None:
             return 1
     import rclpy
-    from rclpy.node import Node
-    from rclpy.signals import SignalHandlerOptions
 
-    from keepaway_sim.ros.topics import use_fast_dds_profile
     from keepaway_sim.ros.wait_loop import WaitLoop
 
-    use_fast_dds_profile()
-    rclpy.init(args=sys.argv if argv is None else ["replay", *argv],
-               signal_handler_options=SignalHandlerOptions.NO)
-    try:
-        node, params = declare_config(Node, lambda _cfg: NODE, ReplayConfig, RULES, flags,
-                                      check_config)
-    except ConfigError as e:
-        rclpy.try_shutdown()
-        fail("replay", e)
+    node, params, _ = start_node("replay", argv, flags, ReplayConfig, RULES, lambda _cfg: NODE,
+                                 check_config)
     cfg = params.config
     if plan is None or cfg != ReplayConfig(**flags):  # parameters chose what to replay
         plan = plan_of(cfg)
