@@ -2,7 +2,8 @@
 
 Usage: python benchmarks/fidelity.py [--episodes 2000] [--seed 0] [--perception server]
                                    [--ut-takers] [--int-commands] [--fastest-with-takers]
-                                   [--say-hear] [--stamina 45] [--policy hand_coded]
+                                   [--say-hear] [--stamina 45] [--reset-body]
+                                   [--reset-episode] [--policy hand_coded]
                                    [--no-v9] [--no-ablation]
                                    [--write docs/benchmarks.md]
 Prints three markdown tables: (1) the `server19` preset beside rcssserver 19.0.0 running the UT
@@ -269,6 +270,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--stamina", type=float, metavar="INC",
                    help="every row with ServerParams.stamina True and stamina_inc_max INC (the "
                         "server's default 45; the Keepaway start script's 3500)")
+    p.add_argument("--reset-body", action="store_true",
+                   help="every row with KeepawayParams.reset_keeps_body True (the reset leaves "
+                        "the body angles, as the server's Player::place)")
+    p.add_argument("--reset-episode", action="store_true",
+                   help="every row with KeepawayParams.ut_reset_episode True (the UT world "
+                        "models forget at a reset; needs --perception server/exact)")
     p.add_argument("--policy", choices=[r.policy for r in REAL_SERVER19],
                    help="only this row of the server19 table (with --ut-takers a frozen game "
                         "in another row cannot stall it); needs --no-ablation")
@@ -283,6 +290,10 @@ def main(argv: list[str] | None = None) -> int:
         print("fidelity: error: --say-hear needs --perception server or exact (with \"full\" "
               "every player acts on the true state)", file=sys.stderr)
         return 2
+    if args.reset_episode and args.perception == "full":
+        print("fidelity: error: --reset-episode needs --perception server or exact (with "
+              "\"full\" every player acts on the true state)", file=sys.stderr)
+        return 2
     if args.policy and not args.no_ablation:
         print("fidelity: error: --policy needs --no-ablation (the ablation compares all three "
               "rows)", file=sys.stderr)
@@ -296,6 +307,10 @@ def main(argv: list[str] | None = None) -> int:
         BASE["ut_fastest_with_takers"] = True
     if args.say_hear:
         BASE["ut_say_hear"] = True
+    if args.reset_body:
+        BASE["reset_keeps_body"] = True
+    if args.reset_episode:
+        BASE["ut_reset_episode"] = True
     if args.stamina is not None:
         if not (np.isfinite(args.stamina) and args.stamina >= 0):
             print(f"fidelity: error: --stamina must be a finite number >= 0, got "
@@ -327,6 +342,8 @@ def main(argv: list[str] | None = None) -> int:
             f"{' --fastest-with-takers' if args.fastest_with_takers else ''}"
             f"{' --say-hear' if args.say_hear else ''}"
             f"{f' --stamina {args.stamina:g}' if args.stamina is not None else ''}"
+            f"{' --reset-body' if args.reset_body else ''}"
+            f"{' --reset-episode' if args.reset_episode else ''}"
             f"{f' --policy {args.policy}' if args.policy else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "

@@ -25,7 +25,8 @@ import numpy as np
 from numba import njit
 
 from keepaway_sim import layout as L
-from keepaway_sim.physics import CMD_NONE, DEG
+from keepaway_sim.perception import BALL_CONF_THR
+from keepaway_sim.physics import CMD_NONE, DEG, norm_angle
 from keepaway_sim.referee import kickable
 from keepaway_sim.skills import (KEEPER_SIDE, TAKER_SIDE, face_point, get_open, go_to_point,
                                  hold_ball, intercept, pass_ball, ut_ball_after, ut_cycles_to_ball,
@@ -35,6 +36,24 @@ from keepaway_sim.skills import (KEEPER_SIDE, TAKER_SIDE, face_point, get_open, 
 from keepaway_sim.state_vars import sort_by_distance
 
 TAKER_TURN_AT_HELD_BALL = 30.0 * DEG
+SEARCH_TURN = 60.0 * DEG  # BasicPlayer::searchBall
+
+
+@njit(cache=True)
+def _search_ball(a, ball, pos, vel, body, pr, ctype, carg1, carg2):
+    """BasicPlayer::searchBall (its first call in 3 cycles): turnBodyToPoint 60 degrees off the
+    body, to the side (isAngInInterval(ball, body, body + 180)) where the believed ball lies."""
+    rel = norm_angle(math.atan2(pos[ball, 1] - pos[a, 1], pos[ball, 0] - pos[a, 0]) - body[a])
+    ang = body[a] + (SEARCH_TURN if 0.0 < rel < math.pi else -SEARCH_TURN)
+    ut_turn_body_to_point(a, pos[a, 0] + math.cos(ang), pos[a, 1] + math.sin(ang), 1, pos, vel,
+                          body, ctype, carg1, carg2, pr)
+
+
+@njit(cache=True, inline="always")
+def _searching(a, ball, wconf, pr):
+    """KeepawayParams.ut_reset_episode: player a does not know where the ball is (the UT keeper
+    and taker search it below ball_conf_thr before anything else)."""
+    return pr[L.UT_RESET_EPISODE] > 0.0 and wconf[a, ball] < BALL_CONF_THR
 
 
 @njit(cache=True)
@@ -337,6 +356,13 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
         c[:] = 0
         a1[:] = 0.0
         a2[:] = 0.0
+        if _searching(i, p, wconf, pr):
+            _search_ball(i, p, wpos[i], wvel[i], wbody[i], pr, c, a1, a2)
+            ctype[i] = c[i]
+            carg1[i] = a1[i]
+            carg2[i] = a2[i]
+            last[i] = ist0[L.LAST_DEC + i]
+            continue
         _keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, actions, n, m, pr, c, a1, a2,
                               only)
         ctype[i] = c[i]
@@ -368,7 +394,10 @@ def taker_commands(wpos, wvel, wbody, wconf, n, m, pr, ctype, carg1, carg2):
         c[:] = 0
         a1[:] = 0.0
         a2[:] = 0.0
-        _taker_commands_view(wpos[j], wvel[j], wbody[j], n, m, pr, c, a1, a2, j)
+        if _searching(j, p, wconf, pr):
+            _search_ball(j, p, wpos[j], wvel[j], wbody[j], pr, c, a1, a2)
+        else:
+            _taker_commands_view(wpos[j], wvel[j], wbody[j], n, m, pr, c, a1, a2, j)
         ctype[j] = c[j]
         carg1[j] = a1[j]
         carg2[j] = a2[j]

@@ -162,4 +162,4 @@ def step_world(pos, vel, body, ist, actions, noise, off, n, m, pr, acc, ctype, c
              see_off, ctype, carg1, carg2)
     if say_hear:  # heard in the next cycle, after its sense / see updates (updateAll)
         hear_messages(wpos, wvel, wconf, wloc, ist[L.TOTAL_CYCLES], n, m)
-        mark_deciders(ist, wpos, n, m, pr)
+        mark_deciders(ist, wpos, wconf, n, m, pr)

@@ -91,7 +91,9 @@ EFFORT_DEC = 72
 EFFORT_MIN = 73
 EFFORT_INC_THR = 74
 EFFORT_INC = 75
-N_PARAMS = 76
+RESET_KEEPS_BODY = 76     # referee.py: the reset leaves body angles (Player::place)
+UT_RESET_EPISODE = 77     # perception.py / behaviour.py: world models forget at a reset
+N_PARAMS = 78
 
 # ---- integer game state ``ist`` ----
 CYCLE = 0          # cycles played in this episode

@@ -203,6 +203,14 @@ class KeepawayParams:
     it; the turnover is declared at the next cycle's check, after the ball-out check; the reset
     rotates the corner assignment over all keepers. False: the earlier simplified rule (any
     cycle without a taker resets, turnover declared at once, rotation over three corners)."""
+    reset_keeps_body: bool = False
+    """The reset moves the players without turning them, as the server does: KeepawayRef::
+    resetField places each player with Player::place(pos) (rcssserver src/referee.cpp,
+    src/player.cpp), which sets the position and zeroes the velocity and acceleration but
+    leaves the body angle as the last episode left it. False: every player starts facing the
+    ball. The game's first episode faces the ball either way (before it the UT players only
+    connect and move; not modelled). Off by default (docs/benchmarks.md, "The reset as the
+    server and the UT players do it")."""
     # Skills as the UT Keepaway players do them (tjpalmer/keepaway player/BasicPlayer.cc,
     # WorldModelPredict.cc, KeepawayPlayer.cc); each switch False restores the simplified skill.
     ut_pass: bool = True
@@ -296,6 +304,18 @@ class KeepawayParams:
     off) and the ball is beyond 3 m. OppPos and OurPos are not modelled (hear.py says why).
     False: no messages. Off by default (docs/benchmarks.md, "The UT players' say / hear
     messages")."""
+    ut_reset_episode: bool = False
+    """World models (perception "server"/"exact") forget the game at every reset as the UT
+    players do: the referee's "training" message at an episode's end (rcssserver KeepawayRef::
+    analyse, sendRefereeAudio) makes SenseHandler::analyzeHearMessage call
+    WorldModel::resetEpisode (tjpalmer/keepaway player/), which sets the ball's and every
+    player's time last seen to -1, so their confidence is 0 (Object::getConfidence) until the
+    next see. A player whose ball confidence is below ball_conf_thr 0.90 then neither decides
+    nor moves but searches the ball (KeepawayPlayer::keeper / taker -> BasicPlayer::searchBall:
+    turnBodyToPoint 60 degrees towards the side where its stale ball belief lies); with a see in
+    2 of 3 cycles that is about a third of the players in an episode's first cycle. False: the
+    world models keep their confidence over a reset. Off by default (docs/benchmarks.md, "The
+    reset as the server and the UT players do it")."""
     when_to_turn_deg: float = 7.0
     """PlayerSettings player_when_to_turn: body error above which a mover turns (degrees)."""
     when_to_kick: float = 0.85

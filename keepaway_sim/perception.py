@@ -104,17 +104,20 @@ def copy_truth(pos, vel, body, n, m, wpos, wvel, wbody, wconf):
 
 
 @njit(cache=True)
-def mark_deciders(ist, wpos, n, m, pr):
+def mark_deciders(ist, wpos, wconf, n, m, pr):
     """Keepers that decide: not following a pass through, episode on, ball kickable in their
-    own world model (the UT keeper decides when WM->isBallKickable())."""
+    own world model (the UT keeper decides when WM->isBallKickable()) and, with
+    ut_reset_episode, known (below ball_conf_thr KeepawayPlayer::keeper searches the ball)."""
     ball = n + m
     dec = L.LAST_DEC + n
     kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
+    known = pr[L.UT_RESET_EPISODE] == 0.0 or int(pr[L.PERCEPTION]) == L.PERCEPTION_FULL
     for i in range(n):
         dx = wpos[i, ball, 0] - wpos[i, i, 0]
         dy = wpos[i, ball, 1] - wpos[i, i, 1]
         ist[dec + i] = 1 if (ist[L.DONE] == 0 and i != ist[L.PASSER]
-                             and dx * dx + dy * dy <= kd2) else 0
+                             and dx * dx + dy * dy <= kd2
+                             and (known or wconf[i, ball] >= BALL_CONF_THR)) else 0
 
 
 # ---- the server's quantisation ----
@@ -894,6 +897,17 @@ def see_players(who, pos, vel, body, n, m, pr, wpos, wvel, wbody, wconf, wloc, n
 
 
 @njit(cache=True)
+def forget_all(n, m, wconf):
+    """WorldModel::resetEpisode: every player's confidence in the ball and the other players 0
+    (time last seen -1); beliefs stay as they were until seen again."""
+    p = n + m
+    for a in range(p):
+        for j in range(p + 1):
+            if j != a:
+                wconf[a, j] = 0.0
+
+
+@njit(cache=True)
 def _decay_confidence(n, m, wconf):
     p = n + m
     for a in range(p):
@@ -950,7 +964,7 @@ def perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wl
         for a in range(n + m):
             if (chg >> a) & 1:
                 wloc[a, LOC_BALL_CHG] = t
-    mark_deciders(ist, wpos, n, m, pr)
+    mark_deciders(ist, wpos, wconf, n, m, pr)
 
 
 @njit(cache=True)
@@ -961,7 +975,7 @@ def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wpha
     kick-off, initParticlesAgent(pos)) and draws each player's see phase (noise[off +
     see_noise_size ...]); later resets are a new cycle of messages without commands: players
     not seeing now keep their stale beliefs (the server moved them: their particles are lost
-    at the next see and re-drawn from the flags)."""
+    at the next see and re-drawn from the flags), with ut_reset_episode at confidence 0."""
     mode = int(pr[L.PERCEPTION])
     p = n + m
     if mode == L.PERCEPTION_FULL or ist[L.EPISODE] == 0:
@@ -972,8 +986,10 @@ def perceive_reset(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wpha
                 wphase[a] = min(int(noise[base + a] * N_PHASES), N_PHASES - 1)
                 init_particles_at(wloc[a], pos[a, 0], pos[a, 1])
                 wloc[a, LOC_BALL_CHG] = ist[L.TOTAL_CYCLES]
-        mark_deciders(ist, wpos, n, m, pr)
+        mark_deciders(ist, wpos, wconf, n, m, pr)
         return
+    if pr[L.UT_RESET_EPISODE] > 0.0:  # the referee's "training": WorldModel::resetEpisode
+        forget_all(n, m, wconf)
     no_cmd = np.zeros(p, dtype=np.int64)
     zero = np.zeros(p)
     perceive(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wphase, wloc, noise, off,
@@ -988,4 +1004,4 @@ def set_world_models(pos, vel, body, ist, n, m, pr, wpos, wvel, wbody, wconf, wl
     for a in range(n + m):
         init_particles_at(wloc[a], pos[a, 0], pos[a, 1])
         wloc[a, LOC_BALL_CHG] = ist[L.TOTAL_CYCLES]
-    mark_deciders(ist, wpos, n, m, pr)
+    mark_deciders(ist, wpos, wconf, n, m, pr)

@@ -5,6 +5,8 @@ KeepawayParams.server_referee is on (default). Reset: keeper slots 0, 1, 2 are t
 bottom-right and top-right corners (each uniformly 0..3 m inside per axis), slots >= 3 the centre
 (+-1 m); keeper i takes slot (r + i) mod n for a random r in 0..n-1; all takers start 0..3 m
 inside the top-left corner; the ball starts 4 m in (per axis) from the bottom-left corner.
+Every player faces the ball at the start unless KeepawayParams.reset_keeps_body (the server's
+Player::place leaves the body angle).
 Off: r is drawn over the three corners and keepers beyond the third always start at the centre.
 """
 
@@ -56,8 +58,9 @@ def reset_world(pos, vel, body, ist, noise, off, n, m, pr):
     for j in range(n + m + 1):
         vel[j, 0] = 0.0
         vel[j, 1] = 0.0
-    for j in range(n + m):
-        body[j] = math.atan2(pos[ball, 1] - pos[j, 1], pos[ball, 0] - pos[j, 0])
+    if pr[L.RESET_KEEPS_BODY] == 0.0 or ist[L.EPISODE] < 0:  # Player::place keeps the body
+        for j in range(n + m):
+            body[j] = math.atan2(pos[ball, 1] - pos[j, 1], pos[ball, 0] - pos[j, 0])
     ist[L.CYCLE] = 0
     ist[L.TAKE_COUNT] = 0
     ist[L.PASSER] = -1
