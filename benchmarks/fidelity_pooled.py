@@ -1,7 +1,8 @@
 """Fidelity pooled over seeds: one server19 calibration row for several switch sets, compared.
 
 Usage: python benchmarks/fidelity_pooled.py [--policy hand_coded] [--seeds 20] [--episodes 600]
-           [--perception server] [--ut-takers] [--variant NAME=field=value,field=value ...]
+           [--perception server] [--ut-takers] [--stamina INC]
+           [--variant NAME=field=value,field=value ...]
 Plays `--episodes` episodes of the policy for each of `--seeds` seeds (benchmarks/fidelity.py's
 row: run_episodes, 3v2 on 20 m, `server19`), for the base configuration and each variant (the
 base plus KeepawayParams overrides, e.g. `body=reset_keeps_body=True`), pools the seeds'
@@ -9,6 +10,8 @@ episodes and prints per configuration the mean [95% t interval], median, p10 / p
 share and its offset from the real server (issue 11), then each variant against the base:
 the pooled difference (Welch), the per-seed paired difference, the seeds on which it is
 higher and the Mann-Whitney p of the hold times. Same seeds for every configuration.
+--stamina INC: every configuration with the server's stamina model (ServerParams.stamina) at
+stamina_inc_max INC.
 """
 
 from __future__ import annotations
@@ -53,10 +56,13 @@ def parse_variant(text: str) -> tuple[str, dict]:
     return name, out
 
 
-def play(policy: str, seeds: int, episodes: int, keepaway: KeepawayParams):
+def play(policy: str, seeds: int, episodes: int, keepaway: KeepawayParams,
+         stamina_inc: float | None = None):
     """(hold times s, ball-out flags) per seed."""
     task = TaskConfig(3, 2, 20.0, "server19")
     server = physics_preset("server19")
+    if stamina_inc is not None:
+        server = dataclasses.replace(server, stamina=True, stamina_inc_max=stamina_inc)
     per = []
     for s in range(seeds):
         rec = run_episodes(task, policy, episodes, seed=s, params=server, behaviour=keepaway)
@@ -72,10 +78,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--perception", choices=list(L.PERCEPTION_MODES), default="server")
     p.add_argument("--ut-takers", action="store_true",
                    help="taker_rush_held_ball False in every configuration (the UT takers)")
+    p.add_argument("--stamina", type=float, metavar="INC",
+                   help="the server's stamina model at stamina_inc_max INC (default 45)")
     p.add_argument("--variant", action="append", default=[], metavar="NAME=FIELD=VALUE,...")
     args = p.parse_args(argv)
     if args.seeds < 2 or args.episodes < 2:
         print("fidelity_pooled: error: --seeds and --episodes must be >= 2", file=sys.stderr)
+        return 2
+    if args.stamina is not None and not (np.isfinite(args.stamina) and args.stamina >= 0):
+        print(f"fidelity_pooled: error: --stamina must be a finite number >= 0, got "
+              f"{args.stamina}", file=sys.stderr)
         return 2
     base = {"perception": args.perception}
     if args.ut_takers:
@@ -88,14 +100,17 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     real_mean, real_out = REAL[args.policy]
     print(f"`python benchmarks/fidelity_pooled.py {' '.join(argv if argv is not None else sys.argv[1:])}`"
-          f": {args.policy}, server19, 3v2 20 m, base {base}, {args.seeds} seeds x "
+          f": {args.policy}, server19"
+          f"{'' if args.stamina is None else f' with stamina_inc_max {args.stamina:g}'}, 3v2 20 m,"
+          f" base {base}, {args.seeds} seeds x "
           f"{args.episodes} episodes; real server {real_mean} s, {real_out} % out")
     print("\n| configuration | mean [95% CI] (s) | median | p10 / p90 | ball out | off by | "
           "wall |\n|---|---|---|---|---|---|---|")
     results = {}
     for name, over in variants:
         t0 = time.perf_counter()
-        per = play(args.policy, args.seeds, args.episodes, KeepawayParams(**{**base, **over}))
+        per = play(args.policy, args.seeds, args.episodes, KeepawayParams(**{**base, **over}),
+                   args.stamina)
         wall = time.perf_counter() - t0
         hold = np.concatenate([h for h, _ in per])
         out = np.concatenate([o for _, o in per])

@@ -35,5 +35,6 @@ def test_a_variant_equal_to_the_base_repeats_its_episodes(fp, capsys):
 def test_bad_arguments_exit_2_with_one_line(fp, capsys):
     assert fp.main(["--seeds", "1"]) == 2
     assert fp.main(["--variant", "x=nope=1"]) == 2
+    assert fp.main(["--stamina", "nan"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 2 and all(e.startswith("fidelity_pooled: error:") for e in err)
+    assert len(err) == 3 and all(e.startswith("fidelity_pooled: error:") for e in err)
