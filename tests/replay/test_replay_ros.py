@@ -195,6 +195,24 @@ def test_truncated_bag_replays_after_recovery(recorded, procs, tmp_path):
     assert int(DONE.search(stdout).group(1)) == report.messages
 
 
+def test_damage_found_while_playing_is_one_line_and_exit_1(recorded, tmp_path):
+    from mcap.reader import make_reader
+    with open(recorded, "rb") as f:
+        chunks = sorted((c.chunk_start_offset, c.chunk_length)
+                        for c in make_reader(f).get_summary().chunk_indexes)
+    assert len(chunks) >= 2
+    off, length = chunks[-1]  # the last chunk's data: the summary (read at open) is intact
+    data = bytearray(recorded.read_bytes())
+    data[off + length // 2] ^= 0x10
+    bad = tmp_path / "bitflip.mcap"
+    bad.write_bytes(bytes(data))
+    result = run(REPLAY, str(bad), "--fast")
+    assert result.returncode == 1, result.stderr
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("replay: error: ")
+    assert "Traceback" not in result.stderr
+    assert " messages on " in result.stdout  # it opened the bag and started playing
+
+
 def test_render_a_recorded_episode(recorded, tmp_path):
     summaries = [m.message for m in BagReader(recorded).messages("/keepaway/episodes")]
     result = run(RENDER, str(recorded), "--episode", "1", "--out-dir", str(tmp_path))

@@ -358,6 +358,7 @@ def main(argv: list[str] | None = None) -> int:
     import rclpy
 
     from keepaway_sim.ros.wait_loop import WaitLoop
+    from transfer_tools.bag import BagError
 
     node, params, _ = start_node("replay", argv, flags, ReplayConfig, RULES, lambda _cfg: NODE,
                                  check_config)
