@@ -37,7 +37,7 @@ def parse_variant(text: str) -> tuple[str, dict]:
     name, sep, rest = text.partition("=")
     if not sep or not name or not rest:
         raise ValueError(f"--variant {text!r}: expected NAME=field=value[,field=value]")
-    known = {f.name: f.type for f in dataclasses.fields(KeepawayParams)}
+    known = {f.name for f in dataclasses.fields(KeepawayParams)}
     out = {}
     for item in rest.split(","):
         key, sep, value = item.partition("=")

@@ -356,15 +356,11 @@ def keeper_commands(wpos, wvel, wbody, wconf, ist, actions, n, m, pr, ctype, car
         c[:] = 0
         a1[:] = 0.0
         a2[:] = 0.0
-        if _searching(i, p, wconf, pr):
+        if _searching(i, p, wconf, pr):  # decides nothing: ist stays ist0
             _search_ball(i, p, wpos[i], wvel[i], wbody[i], pr, c, a1, a2)
-            ctype[i] = c[i]
-            carg1[i] = a1[i]
-            carg2[i] = a2[i]
-            last[i] = ist0[L.LAST_DEC + i]
-            continue
-        _keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, actions, n, m, pr, c, a1, a2,
-                              only)
+        else:
+            _keeper_commands_view(wpos[i], wvel[i], wbody[i], ist, actions, n, m, pr, c, a1,
+                                  a2, only)
         ctype[i] = c[i]
         carg1[i] = a1[i]
         carg2[i] = a2[i]

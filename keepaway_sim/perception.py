@@ -111,7 +111,7 @@ def mark_deciders(ist, wpos, wconf, n, m, pr):
     ball = n + m
     dec = L.LAST_DEC + n
     kd2 = pr[L.KICKABLE_DIST] * pr[L.KICKABLE_DIST]  # referee.kickable, on scalars
-    known = pr[L.UT_RESET_EPISODE] == 0.0 or int(pr[L.PERCEPTION]) == L.PERCEPTION_FULL
+    known = pr[L.UT_RESET_EPISODE] == 0.0  # (perception "full": every confidence is 1)
     for i in range(n):
         dx = wpos[i, ball, 0] - wpos[i, i, 0]
         dy = wpos[i, ball, 1] - wpos[i, i, 1]
