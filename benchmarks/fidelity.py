@@ -248,6 +248,27 @@ def write_section(path: Path, body: str) -> None:
     tmp.replace(path)
 
 
+SWITCH_FLAGS = [
+    ("--ut-takers", "taker_rush_held_ball", False, False,
+     "the UT takers intercept a held ball; can freeze a game under server19"),
+    ("--int-commands", "ut_int_commands", True, False,
+     "the UT players' whole-number command arguments"),
+    ("--fastest-with-takers", "ut_fastest_with_takers", True, False,
+     "the takers counted in the keepers' fastest-to-ball, createInterceptFeatures"),
+    ("--say-hear", "ut_say_hear", True, True,
+     "the UT players' say / hear messages: the ball's BallInfo; needs --perception server/exact"),
+    ("--reset-body", "reset_keeps_body", True, False,
+     "the reset leaves the body angles, as the server's Player::place"),
+    ("--reset-episode", "ut_reset_episode", True, True,
+     "the UT world models forget at a reset; needs --perception server/exact"),
+]
+"""main's KeepawayParams flags: (flag, field, value in every row, needs world models, help)."""
+
+
+def _dest(flag: str) -> str:
+    return flag[2:].replace("-", "_")
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--episodes", type=int, default=2000, help="episodes per row")
@@ -255,27 +276,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--perception", choices=list(L.PERCEPTION_MODES),
                    default=KeepawayParams().perception,
                    help="players' world models in every row (default %(default)s)")
-    p.add_argument("--ut-takers", action="store_true",
-                   help="every row with KeepawayParams.taker_rush_held_ball False (the UT "
-                        "takers intercept a held ball; can freeze a game under server19)")
-    p.add_argument("--int-commands", action="store_true",
-                   help="every row with KeepawayParams.ut_int_commands True (the UT players' "
-                        "whole-number command arguments)")
-    p.add_argument("--fastest-with-takers", action="store_true",
-                   help="every row with KeepawayParams.ut_fastest_with_takers True (the takers "
-                        "counted in the keepers' fastest-to-ball, createInterceptFeatures)")
-    p.add_argument("--say-hear", action="store_true",
-                   help="every row with KeepawayParams.ut_say_hear True (the UT players' say / "
-                        "hear messages: the ball's BallInfo; needs --perception server/exact)")
+    for flag, field_name, value, _, text in SWITCH_FLAGS:
+        p.add_argument(flag, action="store_true",
+                       help=f"every row with KeepawayParams.{field_name} {value} ({text})")
     p.add_argument("--stamina", type=float, metavar="INC",
                    help="every row with ServerParams.stamina True and stamina_inc_max INC (the "
                         "server's default 45; the Keepaway start script's 3500)")
-    p.add_argument("--reset-body", action="store_true",
-                   help="every row with KeepawayParams.reset_keeps_body True (the reset leaves "
-                        "the body angles, as the server's Player::place)")
-    p.add_argument("--reset-episode", action="store_true",
-                   help="every row with KeepawayParams.ut_reset_episode True (the UT world "
-                        "models forget at a reset; needs --perception server/exact)")
     p.add_argument("--policy", choices=[r.policy for r in REAL_SERVER19],
                    help="only this row of the server19 table (with --ut-takers a frozen game "
                         "in another row cannot stall it); needs --no-ablation")
@@ -286,31 +292,19 @@ def main(argv: list[str] | None = None) -> int:
     if args.episodes < 2:
         print(f"fidelity: error: --episodes must be >= 2, got {args.episodes}", file=sys.stderr)
         return 2
-    if args.say_hear and args.perception == "full":
-        print("fidelity: error: --say-hear needs --perception server or exact (with \"full\" "
-              "every player acts on the true state)", file=sys.stderr)
-        return 2
-    if args.reset_episode and args.perception == "full":
-        print("fidelity: error: --reset-episode needs --perception server or exact (with "
-              "\"full\" every player acts on the true state)", file=sys.stderr)
-        return 2
+    for flag, _, _, world_models, _ in SWITCH_FLAGS:
+        if world_models and getattr(args, _dest(flag)) and args.perception == "full":
+            print(f"fidelity: error: {flag} needs --perception server or exact (with \"full\" "
+                  "every player acts on the true state)", file=sys.stderr)
+            return 2
     if args.policy and not args.no_ablation:
         print("fidelity: error: --policy needs --no-ablation (the ablation compares all three "
               "rows)", file=sys.stderr)
         return 2
     BASE["perception"] = args.perception
-    if args.ut_takers:
-        BASE["taker_rush_held_ball"] = False
-    if args.int_commands:
-        BASE["ut_int_commands"] = True
-    if args.fastest_with_takers:
-        BASE["ut_fastest_with_takers"] = True
-    if args.say_hear:
-        BASE["ut_say_hear"] = True
-    if args.reset_body:
-        BASE["reset_keeps_body"] = True
-    if args.reset_episode:
-        BASE["ut_reset_episode"] = True
+    for flag, field_name, value, _, _ in SWITCH_FLAGS:
+        if getattr(args, _dest(flag)):
+            BASE[field_name] = value
     if args.stamina is not None:
         if not (np.isfinite(args.stamina) and args.stamina >= 0):
             print(f"fidelity: error: --stamina must be a finite number >= 0, got "
@@ -337,13 +331,9 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t0
     stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     head = (f"`python benchmarks/fidelity.py --episodes {args.episodes} --seed {args.seed} "
-            f"--perception {args.perception}{' --ut-takers' if args.ut_takers else ''}"
-            f"{' --int-commands' if args.int_commands else ''}"
-            f"{' --fastest-with-takers' if args.fastest_with_takers else ''}"
-            f"{' --say-hear' if args.say_hear else ''}"
+            f"--perception {args.perception}"
+            f"{''.join(f' {f[0]}' for f in SWITCH_FLAGS if getattr(args, _dest(f[0])))}"
             f"{f' --stamina {args.stamina:g}' if args.stamina is not None else ''}"
-            f"{' --reset-body' if args.reset_body else ''}"
-            f"{' --reset-episode' if args.reset_episode else ''}"
             f"{f' --policy {args.policy}' if args.policy else ''}` "
             f"({stamp}, {machine()}; {wall:.0f} s wall). Means with 95% t intervals; p10 / p90 "
             f"the 10th / 90th percentiles; real-server figures from issue 11; targets: mean "
